@@ -1,0 +1,9 @@
+#pragma once
+/// Basic vector type of the engine: SI units throughout (m, m/s, N, ...).
+#include <Eigen/Core>
+
+namespace pressdem {
+
+using Vec3 = Eigen::Vector3d;
+
+}  // namespace pressdem

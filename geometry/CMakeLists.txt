@@ -1,0 +1,5 @@
+add_library(pressdem_geometry STATIC
+  helicoid_patch.cpp
+)
+target_include_directories(pressdem_geometry PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pressdem_geometry PUBLIC pressdem_core)

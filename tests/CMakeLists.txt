@@ -1,0 +1,21 @@
+find_package(Catch2 2 REQUIRED)
+add_library(pressdem_catch_main STATIC catch_main.cpp)
+target_link_libraries(pressdem_catch_main PUBLIC Catch2::Catch2)
+
+## pressdem_add_test(NAME SOURCES... [LABELS label...] [LIBS lib...])
+## One Catch2 executable registered as one ctest test.
+function(pressdem_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LABELS;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE pressdem_catch_main ${T_LIBS})
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(geometry)
+add_subdirectory(physics)
+add_subdirectory(stability)
+add_subdirectory(regression)
