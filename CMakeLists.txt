@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pressdem VERSION 0.1.0 LANGUAGES CXX)
+project(pressdem VERSION 0.1.0 LANGUAGES C CXX)
 
 option(DEM_ENABLE_TESTS "Build the Catch2 test suite" ON)
 option(DEM_ENABLE_BENCH "Build the benchmarks" ON)

@@ -1,6 +1,7 @@
 #pragma once
 /// Basic vector type of the engine: SI units throughout (m, m/s, N, ...).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace pressdem {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Rigid-body motion of a wall: spin about the z axis (through the origin) and translation along z.
+/// Rigid-body motion of a wall: spin about the z axis (through the origin) and translation.
 #include <cmath>
 
 #include "core/vec3.hpp"
@@ -7,38 +7,40 @@
 namespace pressdem {
 
 /// Pose and velocity of a wall body relative to its rest (body) frame.
-/// World point x_w = Rz(angle) * x_b + axial_offset * e_z.
+/// World point x_w = Rz(angle) * x_b + offset.
 /// Positive angle and angular_velocity turn counter-clockwise seen from +z (right-hand rule about +z).
 struct RigidMotion {
   double angle = 0.0;             ///< rotation about +z (rad)
   double angular_velocity = 0.0;  ///< d(angle)/dt (rad/s)
-  double axial_offset = 0.0;      ///< translation along +z (m)
-  double axial_velocity = 0.0;    ///< d(axial_offset)/dt (m/s)
+  Vec3 offset = Vec3::Zero();     ///< translation of the body origin (m)
+  Vec3 velocity = Vec3::Zero();   ///< d(offset)/dt (m/s)
 
   /// World -> body frame.
   Vec3 to_body(const Vec3& world) const noexcept {
     const double c = std::cos(angle), s = std::sin(angle);
-    const double z = world.z() - axial_offset;
-    return {c * world.x() + s * world.y(), -s * world.x() + c * world.y(), z};
+    const Vec3 d = world - offset;
+    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z()};
   }
   /// Body -> world frame for a point.
-  Vec3 point_to_world(const Vec3& body) const noexcept {
-    const Vec3 d = direction_to_world(body);
-    return {d.x(), d.y(), d.z() + axial_offset};
-  }
+  Vec3 point_to_world(const Vec3& body) const noexcept { return direction_to_world(body) + offset; }
   /// Body -> world frame for a direction (no translation).
   Vec3 direction_to_world(const Vec3& body) const noexcept {
     const double c = std::cos(angle), s = std::sin(angle);
     return {c * body.x() - s * body.y(), s * body.x() + c * body.y(), body.z()};
   }
-  /// Velocity of the wall material at world point x (m/s): omega e_z x x + v_axial e_z.
+  /// Velocity of the wall material at world point x (m/s): omega e_z x (x - offset) + velocity.
   Vec3 velocity_at(const Vec3& world) const noexcept {
-    return {-angular_velocity * world.y(), angular_velocity * world.x(), axial_velocity};
+    const Vec3 d = world - offset;
+    return Vec3{-angular_velocity * d.y(), angular_velocity * d.x(), 0.0} + velocity;
   }
   /// Advances the pose by dt (s) at the current velocities.
   void advance(double dt) noexcept {
     angle += angular_velocity * dt;
-    axial_offset += axial_velocity * dt;
+    offset += velocity * dt;
+  }
+  /// Largest displacement (m) of any wall point within `radius` of the axis for a pose change.
+  static double displacement_bound(const RigidMotion& from, const RigidMotion& to, double radius) noexcept {
+    return std::abs(to.angle - from.angle) * radius + (to.offset - from.offset).norm();
   }
 };
 

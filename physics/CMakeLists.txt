@@ -1,0 +1,5 @@
+add_library(pressdem_physics STATIC
+  simulation.cpp
+)
+target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(pressdem_physics PUBLIC pressdem_geometry pressdem_core)

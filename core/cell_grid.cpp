@@ -1,0 +1,51 @@
+#include "core/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pressdem {
+
+void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
+  const std::size_t n = position.size();
+  Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(0.0);
+  if (n > 0) {
+    lo = hi = position[0];
+    for (const Vec3& x : position) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  }
+  const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-12));
+  cell_size = min_cell_size;
+  const double max_cells = 4.0 * static_cast<double>(std::max<std::size_t>(n, 1)) + 27.0;
+  auto count_cells = [&](double h) {
+    return std::floor(extent.x() / h + 1) * std::floor(extent.y() / h + 1) * std::floor(extent.z() / h + 1);
+  };
+  while (count_cells(cell_size) > max_cells) cell_size *= 1.25;
+  nx = static_cast<int>(extent.x() / cell_size) + 1;
+  ny = static_cast<int>(extent.y() / cell_size) + 1;
+  nz = static_cast<int>(extent.z() / cell_size) + 1;
+  lower = lo;
+  const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
+
+  particle_cell.resize(n);
+  cell_start.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    particle_cell[i] = cell_of(position[i]);
+    ++cell_start[particle_cell[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  cell_particles.resize(n);
+  std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_particles[fill[particle_cell[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+std::uint32_t CellGrid::cell_of(const Vec3& x) const noexcept {
+  auto clampi = [](double v, int nmax) { return std::clamp(static_cast<int>(v), 0, nmax - 1); };
+  const int ix = clampi((x.x() - lower.x()) / cell_size, nx);
+  const int iy = clampi((x.y() - lower.y()) / cell_size, ny);
+  const int iz = clampi((x.z() - lower.z()) / cell_size, nz);
+  return static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny + iy) * nx + ix);
+}
+
+}  // namespace pressdem

@@ -1,0 +1,53 @@
+#pragma once
+/// Verlet neighbour list (half list, CSR) built from linked cells, carrying the tangential
+/// contact history of every pair across rebuilds and re-sorting (keyed by stable ids).
+#include <cstdint>
+#include <vector>
+
+#include "core/cell_grid.hpp"
+#include "core/particle_store.hpp"
+
+namespace pressdem {
+
+class NeighbourList {
+ public:
+  /// skin: extra range beyond contact (m); the list stays valid while no particle moved > skin/2.
+  explicit NeighbourList(double skin = 0.0) : skin_(skin) {}
+
+  double skin() const noexcept { return skin_; }
+  void set_skin(double skin) noexcept { skin_ = skin; }
+
+  /// True when some particle moved more than skin/2 - wall_allowance since the last build
+  /// (wall_allowance: how far the walls moved meanwhile, m), or when the particle count changed.
+  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0) const;
+
+  /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
+  void build(const ParticleStore& particles);
+
+  /// Storage order that sorts the particles by cell (for ParticleStore::permute).
+  std::vector<std::uint32_t> cell_order(const ParticleStore& particles) const;
+
+  std::size_t pair_count() const noexcept { return partner.size(); }
+  std::size_t rebuild_count() const noexcept { return rebuilds_; }
+
+  /// Row i holds partners j > i: entries row_offset[i] .. row_offset[i+1].
+  std::vector<std::uint32_t> row_offset{0};
+  std::vector<std::uint32_t> partner;
+  /// Tangential spring displacement of the row particle relative to the partner (m), per entry.
+  std::vector<Vec3> shear;
+  /// Entries in which particle j is the partner: reverse_entry[reverse_offset[j] .. reverse_offset[j+1]).
+  std::vector<std::uint32_t> reverse_offset{0};
+  std::vector<std::uint32_t> reverse_entry;
+  /// Positions at the last build (m).
+  std::vector<Vec3> reference_position;
+
+ private:
+  void carry_history(const ParticleStore& particles, const std::vector<std::uint32_t>& old_row_id,
+                     const std::vector<std::uint32_t>& old_partner_id, const std::vector<Vec3>& old_shear);
+  double skin_;
+  std::size_t rebuilds_ = 0;
+  CellGrid grid_;
+  std::vector<std::uint32_t> previous_id_;  ///< id of each slot at the last build
+};
+
+}  // namespace pressdem

@@ -1,0 +1,49 @@
+#pragma once
+/// Structure-of-arrays particle store with stable ids.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace pressdem {
+
+/// Tangential spring history of one particle-wall contact, keyed by (wall, face).
+struct WallHistorySlot {
+  std::int32_t key = -1;         ///< wall_index * 8 + face feature; -1 = free slot
+  Vec3 shear = Vec3::Zero();     ///< tangential spring displacement of the particle relative to the wall (m)
+};
+
+/// Wall contacts one particle can hold at once (casing + shaft + two thread faces + cover + spare).
+inline constexpr int kWallSlots = 6;
+using WallHistory = std::array<WallHistorySlot, kWallSlots>;
+
+/// All particle state, one array per field; index i is the storage slot, id[i] the stable identity.
+/// Solid spheres: moment of inertia 2/5 m r^2.
+class ParticleStore {
+ public:
+  std::vector<Vec3> position;     ///< centre (m)
+  std::vector<Vec3> velocity;     ///< m/s
+  std::vector<Vec3> omega;        ///< angular velocity (rad/s)
+  std::vector<Vec3> force;        ///< total force of the current step (N), damping included
+  std::vector<Vec3> torque;       ///< total torque of the current step (N m), damping included
+  std::vector<double> radius;     ///< m
+  std::vector<double> mass;       ///< kg
+  std::vector<double> inv_mass;   ///< 1/kg
+  std::vector<double> inv_inertia;///< 1/(kg m^2)
+  std::vector<std::uint32_t> id;  ///< stable id, dense 0..size-1
+  std::vector<WallHistory> wall_history;
+  std::vector<std::uint32_t> index_of_id;  ///< storage slot of each id
+
+  std::size_t size() const noexcept { return position.size(); }
+
+  /// Appends a ball; returns its id. density in kg/m^3.
+  std::uint32_t add(const Vec3& x, const Vec3& v, double r, double density, const Vec3& w = Vec3::Zero());
+
+  /// Reorders every field so that new slot k holds old slot order[k]; ids and histories move along.
+  void permute(const std::vector<std::uint32_t>& order);
+
+  void reserve(std::size_t n);
+};
+
+}  // namespace pressdem

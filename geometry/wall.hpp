@@ -1,0 +1,39 @@
+#pragma once
+/// A wall of the scene: one analytic shape in its body frame plus its rigid motion.
+#include <string>
+#include <variant>
+
+#include "geometry/plane.hpp"
+#include "geometry/rigid_motion.hpp"
+
+namespace pressdem {
+
+using WallShape = std::variant<Plane>;
+
+struct Wall {
+  std::string name;
+  WallShape shape;
+  RigidMotion motion;
+  double bound_radius = 0.0;  ///< radius around the axis within which contacts can happen (m), for motion bounds
+
+  /// Emits every local closest surface point (world frame) closer than reach (m) to world point p.
+  template <class Emit>
+  void query(const Vec3& p, double reach, Emit&& emit) const {
+    const Vec3 body = motion.to_body(p);
+    std::visit(
+        [&](const auto& s) {
+          s.query(body, reach, [&](const SurfacePoint& b) {
+            emit(SurfacePoint{motion.point_to_world(b.point), motion.direction_to_world(b.normal), b.distance,
+                              b.feature});
+          });
+        },
+        shape);
+  }
+  /// Signed distance (m) of world point p, > 0 on the free side.
+  double signed_distance(const Vec3& p) const {
+    const Vec3 body = motion.to_body(p);
+    return std::visit([&](const auto& s) { return s.signed_distance(body); }, shape);
+  }
+};
+
+}  // namespace pressdem

@@ -1,0 +1,206 @@
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "io/scene.hpp"
+#include "io/yaml_map.hpp"
+#include "physics/simulation.hpp"
+
+namespace pressdem {
+
+namespace {
+
+struct Material {
+  double density = 0.0;
+};
+
+void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
+  mat.density = m.number("density", std::nullopt, Range::positive());
+  c.particle_contact.kn = m.number("normal_stiffness", std::nullopt, Range::positive());
+  c.particle_contact.ks = m.number("shear_stiffness", c.particle_contact.kn, Range::positive());
+  c.particle_contact.friction = m.number("friction", 0.0, Range::non_negative());
+  c.wall_contact = c.particle_contact;
+  c.wall_contact.kn = m.number("wall_normal_stiffness", c.particle_contact.kn, Range::positive());
+  c.wall_contact.ks = m.number("wall_shear_stiffness", c.particle_contact.ks, Range::positive());
+  c.wall_contact.friction = m.number("wall_friction", c.particle_contact.friction, Range::non_negative());
+  m.finish();
+}
+
+void read_damping(YamlMap m, SimulationConfig& c) {
+  const std::string model = m.choice("model", {"local", "viscous", "none"}, "local");
+  if (model == "local") {
+    c.damping = DampingModel::local;
+    c.local_damping = m.number("coefficient", 0.14, {0.0, 1.0, false, true});
+  } else if (model == "viscous") {
+    c.damping = DampingModel::viscous;
+    const double ratio = m.number("coefficient", 0.14, {0.0, 1.0, false, true});
+    c.particle_contact.viscous_ratio = c.wall_contact.viscous_ratio = ratio;
+    const bool pull = m.boolean("allow_pulling", false);
+    c.particle_contact.allow_pulling = c.wall_contact.allow_pulling = pull;
+  } else {
+    c.damping = DampingModel::none;
+  }
+  m.finish();
+}
+
+void read_particles(YamlMap& top, const Material& mat, ParticleStore& store) {
+  const YAML::Node list = top.node("particles");
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence())
+    YamlMap::fail_at(top.file(), list, "particles", describe_node(list),
+                     "a list of particle blocks (each with 'lattice' or 'ball')");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string prefix = "particles[" + std::to_string(k) + "]";
+    YamlMap item(list[k], prefix, top.file());
+    if (item.has("lattice")) {
+      YamlMap l = item.map("lattice");
+      const Vec3 origin = l.vec3("origin");
+      const std::vector<double> counts = l.numbers("counts", std::nullopt, Range::positive());
+      if (counts.size() != 3 || std::floor(counts[0]) != counts[0] || std::floor(counts[1]) != counts[1] ||
+          std::floor(counts[2]) != counts[2])
+        l.fail("counts", describe_node(list[k]["lattice"]["counts"]), "a list of 3 positive integers [nx, ny, nz]");
+      const double spacing = l.number("spacing", std::nullopt, Range::positive());
+      const double radius = l.number("radius", std::nullopt, Range::positive());
+      const Vec3 velocity = l.vec3("velocity", Vec3::Zero());
+      l.finish();
+      for (int iz = 0; iz < counts[2]; ++iz)
+        for (int iy = 0; iy < counts[1]; ++iy)
+          for (int ix = 0; ix < counts[0]; ++ix)
+            store.add(origin + spacing * Vec3(ix, iy, iz), velocity, radius, mat.density);
+    } else if (item.has("ball")) {
+      YamlMap b = item.map("ball");
+      const Vec3 x = b.vec3("position");
+      const double radius = b.number("radius", std::nullopt, Range::positive());
+      const Vec3 v = b.vec3("velocity", Vec3::Zero());
+      const Vec3 w = b.vec3("omega", Vec3::Zero());
+      b.finish();
+      store.add(x, v, radius, mat.density, w);
+    } else {
+      item.fail("lattice", describe_node(list[k]), "a block with 'lattice' or 'ball'");
+    }
+    item.finish();
+  }
+}
+
+void read_walls(YamlMap& top, std::vector<Wall>& walls) {
+  const YAML::Node list = top.node("walls");
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence())
+    YamlMap::fail_at(top.file(), list, "walls", describe_node(list), "a list of walls");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    YamlMap w(list[k], "walls[" + std::to_string(k) + "]", top.file());
+    Wall wall;
+    wall.name = w.text("name", "wall" + std::to_string(k));
+    const std::string type = w.choice("type", {"plane"});
+    if (type == "plane") {
+      Plane plane;
+      plane.origin = w.vec3("point");
+      const Vec3 normal = w.vec3("normal");
+      if (normal.norm() == 0.0) w.fail("normal", "[0, 0, 0]", "a non-zero normal vector");
+      plane.normal = normal.normalized();
+      wall.shape = plane;
+    }
+    wall.motion.velocity = w.vec3("velocity", Vec3::Zero());
+    w.finish();
+    walls.push_back(std::move(wall));
+  }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream s;
+    s << file << ":" << e.mark.line + 1 << ": malformed YAML: " << e.msg;
+    throw SceneError(s.str());
+  }
+  if (!root.IsDefined() || root.IsNull())
+    throw SceneError(file + ": the scene is empty; expected a map with at least 'material', 'particles' and 'time'");
+  if (!root.IsMap())
+    throw SceneError(file + ":1: (top level): found " + describe_node(root) +
+                     ", expected a YAML map of scene keys (material, particles, time, ...)");
+
+  Scene scene;
+  scene.file = file;
+  scene.text = text;
+  YamlMap top(root, "", file);
+  scene.name = top.text("name", std::filesystem::path(file).stem().string());
+  Material mat;
+  if (!top.has("material")) top.fail("material", "nothing (the key is required)", "a map with density and stiffness");
+  read_material(top.map("material"), scene.config, mat);
+  read_damping(top.map("damping"), scene.config);
+  scene.config.gravity = top.vec3("gravity", Vec3(0.0, -9.81, 0.0));
+  read_particles(top, mat, scene.particles);
+  read_walls(top, scene.walls);
+
+  YamlMap nb = top.map("neighbours");
+  scene.config.skin = nb.number("skin", 0.0, Range::non_negative());
+  scene.config.resort_every_steps = static_cast<int>(nb.integer("resort_every_steps", 1000, Range::non_negative()));
+  nb.finish();
+
+  YamlMap g = top.map("guards");
+  scene.config.guards.max_overlap_fraction = g.number("max_overlap_fraction", 0.5, Range::positive());
+  scene.config.guards.max_energy_residual = g.number("max_energy_residual", 0.05, Range::positive());
+  scene.config.guards.action = g.choice("action", {"stop", "warn"}, "stop") == "stop" ? GuardAction::stop
+                                                                                      : GuardAction::warn;
+  g.finish();
+
+  scene.dt_critical = scene_critical_dt(scene.config, scene.particles, scene.walls.size());
+  YamlMap t = top.map("time");
+  if (!top.has("time")) top.fail("time", "nothing (the key is required)", "a map with duration or steps");
+  const bool forced = t.boolean("force_dt", false);
+  if (t.has("dt") && t.has("dt_fraction"))
+    t.fail("dt", "both dt and dt_fraction", "only one of time.dt (s) or time.dt_fraction (of dt_crit)");
+  if (t.has("dt")) {
+    scene.config.dt = t.number("dt", std::nullopt, Range::positive());
+    t.node("dt_fraction");
+    if (scene.config.dt > scene.dt_critical && !forced) {
+      std::ostringstream s;
+      s << "a time step <= dt_crit = " << scene.dt_critical
+        << " s (lower time.dt, use time.dt_fraction, or set time.force_dt: true)";
+      t.fail("dt", describe_node(root["time"]["dt"]), s.str());
+    }
+  } else {
+    const double fraction = t.number("dt_fraction", 0.2, Range{0.0, forced ? 10.0 : 1.0, true, false});
+    scene.config.dt = fraction * scene.dt_critical;
+    if (!std::isfinite(scene.config.dt))
+      t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]),
+             "time.dt in seconds: this scene has no contacts to derive dt_crit from");
+  }
+  if (t.has("steps") && t.has("duration"))
+    t.fail("steps", "both steps and duration", "only one of time.steps or time.duration (s)");
+  if (t.has("steps")) {
+    scene.steps = static_cast<std::uint64_t>(t.integer("steps", std::nullopt, Range::non_negative()));
+    t.node("duration");
+  } else {
+    const double duration = t.number("duration", std::nullopt, Range::non_negative());
+    scene.steps = static_cast<std::uint64_t>(std::llround(duration / scene.config.dt));
+  }
+  t.finish();
+
+  YamlMap out = top.map("output");
+  scene.output.directory = out.text("directory", "results/" + scene.name);
+  scene.output.progress_every = static_cast<std::uint64_t>(out.integer("progress_every", 0, Range::non_negative()));
+  out.finish();
+  top.finish();
+  if (scene.particles.size() == 0)
+    throw SceneError(file + ": particles: found no particles, expected at least one ball or lattice block");
+  return scene;
+}
+
+Scene read_scene(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": no such scene file");
+  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a folder, expected a YAML scene file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path + ": cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_scene(s.str(), path);
+}
+
+}  // namespace pressdem

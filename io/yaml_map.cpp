@@ -1,0 +1,220 @@
+#include "io/yaml_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace pressdem {
+
+bool Range::contains(double v) const {
+  if (std::isnan(v)) return false;
+  if (min_open ? !(v > min) : !(v >= min)) return false;
+  if (max_open ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  std::ostringstream s;
+  s << "a number";
+  const bool lo = std::isfinite(min), hi = std::isfinite(max);
+  if (lo && hi)
+    s << " in " << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
+  else if (lo)
+    s << (min_open ? " > " : " >= ") << min;
+  else if (hi)
+    s << (max_open ? " < " : " <= ") << max;
+  return s.str();
+}
+
+std::string closest_name(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_cost = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    std::vector<std::size_t> row(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == c[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    if (row[c.size()] < best_cost) {
+      best_cost = row[c.size()];
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::string describe_node(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size()) + " items";
+  return "a map";
+}
+
+YamlMap::YamlMap(const YAML::Node& node, std::string prefix, std::string file)
+    : node_(node), prefix_(std::move(prefix)), file_(std::move(file)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    fail_at(file_, node_, prefix_.empty() ? "(top level)" : prefix_, describe_node(node_), "a map of keys");
+}
+
+void YamlMap::fail_at(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& found,
+                      const std::string& expected) {
+  std::ostringstream s;
+  s << file;
+  if (at.IsDefined() && at.Mark().line >= 0) s << ":" << at.Mark().line + 1;
+  s << ": " << key << ": found " << found << ", expected " << expected;
+  throw SceneError(s.str());
+}
+
+void YamlMap::fail(const std::string& key, const std::string& found, const std::string& expected) const {
+  YAML::Node at = node_;
+  if (node_.IsMap() && node_[key].IsDefined()) at = node_[key];
+  fail_at(file_, at, path(key), found, expected);
+}
+
+bool YamlMap::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
+
+YAML::Node YamlMap::value(const std::string& key) {
+  used_.insert(key);
+  if (!node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
+YAML::Node YamlMap::node(const std::string& key) { return value(key); }
+
+namespace {
+bool parse_double(const std::string& text, double& out) {
+  try {
+    std::size_t used = 0;
+    out = std::stod(text, &used);
+    return used == text.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+}  // namespace
+
+double YamlMap::number(const std::string& key, std::optional<double> fallback, Range range) {
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", range.describe());
+  }
+  double out = 0.0;
+  if (!v.IsScalar() || !parse_double(v.Scalar(), out)) fail(key, describe_node(v), range.describe());
+  if (!range.contains(out)) fail(key, describe_node(v), range.describe());
+  return out;
+}
+
+long long YamlMap::integer(const std::string& key, std::optional<long long> fallback, Range range) {
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "an integer");
+  }
+  double out = 0.0;
+  if (!v.IsScalar() || !parse_double(v.Scalar(), out) || std::floor(out) != out || std::abs(out) > 9e15)
+    fail(key, describe_node(v), "an integer");
+  if (!range.contains(out)) fail(key, describe_node(v), "an integer, " + range.describe());
+  return static_cast<long long>(out);
+}
+
+bool YamlMap::boolean(const std::string& key, std::optional<bool> fallback) {
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "true or false");
+  }
+  if (v.IsScalar()) {
+    const std::string& s = v.Scalar();
+    if (s == "true" || s == "True" || s == "yes") return true;
+    if (s == "false" || s == "False" || s == "no") return false;
+  }
+  fail(key, describe_node(v), "true or false");
+}
+
+std::string YamlMap::text(const std::string& key, std::optional<std::string> fallback) {
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "a text");
+  }
+  if (!v.IsScalar()) fail(key, describe_node(v), "a text");
+  return v.Scalar();
+}
+
+std::string YamlMap::choice(const std::string& key, const std::vector<std::string>& allowed,
+                            std::optional<std::string> fallback) {
+  std::string list;
+  for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "one of " + list);
+  }
+  if (v.IsScalar() && std::find(allowed.begin(), allowed.end(), v.Scalar()) != allowed.end()) return v.Scalar();
+  std::string hint;
+  if (v.IsScalar()) {
+    const std::string near = closest_name(v.Scalar(), allowed);
+    if (!near.empty()) hint = " (did you mean '" + near + "'?)";
+  }
+  fail(key, describe_node(v), "one of " + list + hint);
+}
+
+std::vector<double> YamlMap::numbers(const std::string& key, std::optional<std::vector<double>> fallback,
+                                     Range range) {
+  const YAML::Node v = value(key);
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "a list of numbers");
+  }
+  if (!v.IsSequence()) fail(key, describe_node(v), "a list of numbers");
+  std::vector<double> out;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    double x = 0.0;
+    if (!v[k].IsScalar() || !parse_double(v[k].Scalar(), x) || !range.contains(x))
+      fail_at(file_, v[k], path(key) + "[" + std::to_string(k) + "]", describe_node(v[k]), range.describe());
+    out.push_back(x);
+  }
+  return out;
+}
+
+Vec3 YamlMap::vec3(const std::string& key, std::optional<Vec3> fallback) {
+  if (!has(key)) {
+    used_.insert(key);
+    if (fallback) return *fallback;
+    fail(key, "nothing (the key is required)", "a list of 3 numbers [x, y, z]");
+  }
+  const YAML::Node v = node_[key];
+  if (!v.IsSequence() || v.size() != 3) fail(key, describe_node(v), "a list of 3 numbers [x, y, z]");
+  const std::vector<double> x = numbers(key);
+  return {x[0], x[1], x[2]};
+}
+
+YamlMap YamlMap::map(const std::string& key) { return YamlMap(value(key), path(key), file_); }
+
+void YamlMap::finish() const {
+  if (!node_.IsMap()) return;
+  std::vector<std::string> known(used_.begin(), used_.end());
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (used_.count(key)) continue;
+    const std::string near = closest_name(key, known);
+    std::ostringstream s;
+    s << file_ << ":" << kv.first.Mark().line + 1 << ": " << path(key) << ": unknown key";
+    if (!near.empty()) s << " (did you mean '" << near << "'?)";
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    s << "; allowed here: " << list;
+    throw SceneError(s.str());
+  }
+}
+
+}  // namespace pressdem

@@ -1,0 +1,38 @@
+#pragma once
+/// Hook through which measurements see individual contacts; the force loops call it only when a
+/// scene asks for a measurement, so an unmeasured run pays nothing.
+#include <cstdint>
+
+#include "core/vec3.hpp"
+
+namespace pressdem {
+
+struct PairContactEvent {
+  std::uint32_t i = 0, j = 0;   ///< storage slots of the two particles
+  Vec3 point;                   ///< contact point (m), world frame
+  double normal_force = 0.0;    ///< N, compressive > 0
+  double slip_energy = 0.0;     ///< J dissipated by slip in this step
+};
+
+struct WallContactEvent {
+  std::uint32_t particle = 0;   ///< storage slot
+  int wall = 0;                 ///< index into the scene's walls
+  int feature = 0;              ///< face of the wall
+  Vec3 point;                   ///< contact point on the wall surface (m), world frame
+  Vec3 normal;                  ///< unit, from the wall into the particle
+  double normal_force = 0.0;    ///< N, compressive > 0
+  double slip_energy = 0.0;     ///< J dissipated by slip in this step
+};
+
+class ContactObserver {
+ public:
+  virtual ~ContactObserver() = default;
+  /// Called once per step before the force loops with the number of OpenMP threads that will report.
+  virtual void begin_step(int threads) = 0;
+  virtual void on_pair(int thread, const PairContactEvent& e) = 0;
+  virtual void on_wall(int thread, const WallContactEvent& e) = 0;
+  /// Called after the force loops of the step; dt in s.
+  virtual void end_step(double dt) = 0;
+};
+
+}  // namespace pressdem

@@ -1,0 +1,455 @@
+#include "physics/simulation.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include <omp.h>
+
+namespace pressdem {
+
+namespace {
+
+/// Reductions are done over fixed blocks of particles combined in block order, so every sum is
+/// the same whatever the number of threads.
+constexpr std::size_t kBlock = 512;
+
+std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+
+double sign(double x) { return (x > 0.0) - (x < 0.0); }
+
+Vec3 local_damping(const Vec3& f, const Vec3& v, double alpha) {
+  return {-alpha * std::abs(f.x()) * sign(v.x()), -alpha * std::abs(f.y()) * sign(v.y()),
+          -alpha * std::abs(f.z()) * sign(v.z())};
+}
+
+std::string format_vec(const Vec3& x) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
+  return buf;
+}
+
+struct BlockSums {
+  double spring = 0, slip = 0, damping = 0;
+  double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
+  double overlap = 0;
+  std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
+  int overlap_wall = -1;
+  std::uint32_t nonfinite = UINT32_MAX;
+};
+
+}  // namespace
+
+double scene_critical_dt(const SimulationConfig& config, const ParticleStore& particles, std::size_t wall_count) {
+  if (particles.size() == 0) return INFINITY;
+  double min_mass = std::numeric_limits<double>::infinity();
+  for (double m : particles.mass) min_mass = std::min(min_mass, m);
+  const bool walls = wall_count > 0;
+  const ContactModes modes{particles.size() >= 2, walls};
+  const double kn = std::max(config.particle_contact.kn, walls ? config.wall_contact.kn : 0.0);
+  const double ks = std::max(config.particle_contact.ks, walls ? config.wall_contact.ks : 0.0);
+  const double ratio = config.damping == DampingModel::viscous
+                           ? std::max(config.particle_contact.viscous_ratio, config.wall_contact.viscous_ratio)
+                           : 0.0;
+  return critical_time_step(min_mass, kn, ks, modes, ratio);
+}
+
+Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::vector<Wall> walls)
+    : config_(std::move(config)), particles_(std::move(particles)), walls_(std::move(walls)) {
+  if (walls_.size() > 32) throw std::invalid_argument("at most 32 walls are supported");
+  if (config_.skin <= 0.0) {
+    double min_radius = std::numeric_limits<double>::infinity();
+    for (double r : particles_.radius) min_radius = std::min(min_radius, r);
+    config_.skin = std::isfinite(min_radius) ? 0.2 * min_radius : 1e-3;
+  }
+  neighbours_.set_skin(config_.skin);
+  critical_dt_ = scene_critical_dt(config_, particles_, walls_.size());
+  if (config_.damping != DampingModel::viscous) {
+    config_.particle_contact.viscous_ratio = 0.0;
+    config_.wall_contact.viscous_ratio = 0.0;
+  }
+  wall_loads_.resize(walls_.size());
+}
+
+void Simulation::initialise() {
+  neighbours_.build(particles_);
+  update_wall_candidates();
+  wall_pose_at_build_.clear();
+  for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
+  compute_wall_contacts();
+  compute_pair_contacts();
+  gather_and_finish(false);
+  ledger_.spring = pair_spring_energy_ + wall_spring_energy_;
+  ledger_.initial_mechanical = ledger_.mechanical();
+  ledger_.update_scale();
+  previous_wall_power_.clear();
+  for (const WallLoad& l : wall_loads_) previous_wall_power_.push_back(l.power);
+  initialised_ = true;
+}
+
+void Simulation::run(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step();
+}
+
+void Simulation::step() {
+  if (!initialised_) initialise();
+  const double dt = config_.dt;
+  kick_and_drift();
+  for (Wall& w : walls_) w.motion.advance(dt);
+  maintain_neighbours();
+  compute_wall_contacts();
+  compute_pair_contacts();
+  gather_and_finish(true);
+
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const double work = 0.5 * dt * (previous_wall_power_[k] + wall_loads_[k].power);
+    wall_loads_[k].work += work;
+    ledger_.wall_work += work;
+    previous_wall_power_[k] = wall_loads_[k].power;
+  }
+  ledger_.spring = pair_spring_energy_ + wall_spring_energy_;
+  ledger_.slip += step_slip_;
+  ledger_.damping += step_damping_;
+  ledger_.update_scale();
+  ++step_;
+  time_ += dt;
+  if (observer_) observer_->end_step(dt);
+  check_guards();
+  if (controller_) controller_->update(walls_, wall_loads_, dt);
+}
+
+void Simulation::kick_and_drift() {
+  const double dt = config_.dt;
+  const std::size_t n = particles_.size();
+  auto& p = particles_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += 0.5 * dt * p.inv_mass[i] * p.force[i];
+    p.omega[i] += 0.5 * dt * p.inv_inertia[i] * p.torque[i];
+    p.position[i] += dt * p.velocity[i];
+  }
+}
+
+void Simulation::maintain_neighbours() {
+  double wall_moved = 0.0;
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(wall_pose_at_build_[k], walls_[k].motion,
+                                                                      walls_[k].bound_radius));
+  const bool resort = config_.resort_every_steps > 0 && step_ > 0 && step_ % config_.resort_every_steps == 0;
+  if (!resort && !neighbours_.needs_rebuild(particles_.position, wall_moved)) return;
+  if (resort) particles_.permute(neighbours_.cell_order(particles_));
+  neighbours_.build(particles_);
+  update_wall_candidates();
+  for (std::size_t k = 0; k < walls_.size(); ++k) wall_pose_at_build_[k] = walls_[k].motion;
+}
+
+void Simulation::update_wall_candidates() {
+  const std::size_t n = particles_.size();
+  wall_candidates_.assign(n, 0u);
+  const double skin = neighbours_.skin();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t mask = 0;
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+      if (walls_[w].signed_distance(particles_.position[i]) < particles_.radius[i] + skin) mask |= 1u << w;
+    wall_candidates_[i] = mask;
+  }
+}
+
+void Simulation::compute_wall_contacts() {
+  auto& p = particles_;
+  const std::size_t n = p.size();
+  const std::size_t nw = walls_.size();
+  const std::size_t blocks = block_count(n);
+  const double dt = initialised_ ? config_.dt : 0.0;
+  std::vector<BlockSums> sums(blocks);
+  std::vector<WallLoad> loads(blocks * nw);
+  const LinearContactLaw& law = config_.wall_contact;
+  const int threads = omp_get_max_threads();
+  if (observer_) observer_->begin_step(threads);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const int thread = omp_get_thread_num();
+    BlockSums s;
+    WallLoad* block_loads = loads.data() + b * nw;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      std::uint32_t mask = wall_candidates_[i];
+      WallHistory& history = p.wall_history[i];
+      unsigned touched = 0;
+      const double r = p.radius[i];
+      while (mask) {
+        const int w = std::countr_zero(mask);
+        mask &= mask - 1;
+        walls_[w].query(p.position[i], r, [&](const SurfacePoint& sp) {
+          const double overlap = r - sp.distance;
+          const std::int32_t key = w * 8 + sp.feature;
+          int slot = -1, free_slot = -1;
+          for (int k = 0; k < kWallSlots; ++k) {
+            if (history[k].key == key) slot = k;
+            else if (history[k].key < 0 && free_slot < 0 && !(touched & (1u << k))) free_slot = k;
+          }
+          Vec3 spare = Vec3::Zero();
+          if (slot < 0 && free_slot >= 0) {
+            slot = free_slot;
+            history[slot].key = key;
+            history[slot].shear.setZero();
+          }
+          Vec3& shear = slot >= 0 ? history[slot].shear : spare;
+          if (slot >= 0) touched |= 1u << slot;
+          const Vec3& nrm = sp.normal;
+          const double arm = r - 0.5 * overlap;
+          const Vec3 wall_velocity = walls_[w].motion.velocity_at(sp.point);
+          const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
+          const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
+          f += res.force;
+          tq += (-arm * nrm).cross(res.force);
+          WallLoad& load = block_loads[w];
+          load.force -= res.force;
+          load.torque += (sp.point - walls_[w].motion.offset).cross(-res.force);
+          load.normal_force += res.normal_force;
+          load.power += res.force.dot(wall_velocity);
+          ++load.contacts;
+          s.spring += res.stored_energy;
+          s.slip += res.slip_energy;
+          s.damping += res.damping_energy;
+          if (overlap / r > s.overlap) {
+            s.overlap = overlap / r;
+            s.overlap_a = p.id[i];
+            s.overlap_b = UINT32_MAX;
+            s.overlap_wall = w;
+          }
+          if (observer_)
+            observer_->on_wall(thread, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
+                                        res.normal_force, res.slip_energy});
+        });
+      }
+      for (int k = 0; k < kWallSlots; ++k)
+        if (!(touched & (1u << k)) && history[k].key >= 0) {
+          history[k].key = -1;
+          history[k].shear.setZero();
+        }
+      p.force[i] = f;
+      p.torque[i] = tq;
+    }
+    sums[b] = s;
+  }
+
+  for (WallLoad& l : wall_loads_) {
+    const double work = l.work;
+    l = WallLoad{};
+    l.work = work;
+  }
+  wall_spring_energy_ = 0.0;
+  step_slip_ = 0.0;
+  step_damping_ = 0.0;
+  max_overlap_ = OverlapRecord{};
+  for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t w = 0; w < nw; ++w) {
+      const WallLoad& src = loads[b * nw + w];
+      WallLoad& dst = wall_loads_[w];
+      dst.force += src.force;
+      dst.torque += src.torque;
+      dst.normal_force += src.normal_force;
+      dst.power += src.power;
+      dst.contacts += src.contacts;
+    }
+    wall_spring_energy_ += sums[b].spring;
+    step_slip_ += sums[b].slip;
+    step_damping_ += sums[b].damping;
+    if (sums[b].overlap > max_overlap_.fraction)
+      max_overlap_ = {sums[b].overlap, sums[b].overlap_a, sums[b].overlap_b, sums[b].overlap_wall};
+  }
+}
+
+void Simulation::compute_pair_contacts() {
+  auto& p = particles_;
+  auto& nl = neighbours_;
+  const std::size_t n = p.size();
+  const std::size_t entries = nl.pair_count();
+  pair_force_.resize(entries);
+  pair_torque_.resize(entries);
+  pair_arm_ratio_.resize(entries);
+  const std::size_t blocks = block_count(n);
+  std::vector<BlockSums> sums(blocks);
+  const double dt = initialised_ ? config_.dt : 0.0;
+  const LinearContactLaw& law = config_.particle_contact;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const int thread = omp_get_thread_num();
+    BlockSums s;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
+        const std::uint32_t j = nl.partner[e];
+        const Vec3 d = xi - p.position[j];
+        const double reach = ri + p.radius[j];
+        const double dist2 = d.squaredNorm();
+        if (dist2 >= reach * reach) {
+          nl.shear[e].setZero();
+          pair_force_[e].setZero();
+          pair_torque_[e].setZero();
+          pair_arm_ratio_[e] = 0.0;
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        const Vec3 nrm = d / dist;
+        const double overlap = reach - dist;
+        const double arm_i = ri - 0.5 * overlap;
+        const double arm_j = p.radius[j] - 0.5 * overlap;
+        const Vec3 vrel = p.velocity[i] - p.velocity[j] - (arm_i * p.omega[i] + arm_j * p.omega[j]).cross(nrm);
+        const double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        const ContactResult res = law.evaluate({nrm, overlap, vrel, meff}, nl.shear[e], dt);
+        pair_force_[e] = res.force;
+        pair_torque_[e] = (-arm_i * nrm).cross(res.force);
+        pair_arm_ratio_[e] = arm_j / arm_i;
+        s.spring += res.stored_energy;
+        s.slip += res.slip_energy;
+        s.damping += res.damping_energy;
+        const double fraction = overlap / std::min(ri, p.radius[j]);
+        if (fraction > s.overlap) {
+          s.overlap = fraction;
+          s.overlap_a = p.id[i];
+          s.overlap_b = p.id[j];
+          s.overlap_wall = -1;
+        }
+        if (observer_)
+          observer_->on_pair(thread, {static_cast<std::uint32_t>(i), j, xi - arm_i * nrm, res.normal_force,
+                                      res.slip_energy});
+      }
+    }
+    sums[b] = s;
+  }
+  pair_spring_energy_ = 0.0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    pair_spring_energy_ += sums[b].spring;
+    step_slip_ += sums[b].slip;
+    step_damping_ += sums[b].damping;
+    if (sums[b].overlap > max_overlap_.fraction)
+      max_overlap_ = {sums[b].overlap, sums[b].overlap_a, sums[b].overlap_b, -1};
+  }
+}
+
+void Simulation::gather_and_finish(bool kick) {
+  auto& p = particles_;
+  const auto& nl = neighbours_;
+  const std::size_t n = p.size();
+  const std::size_t blocks = block_count(n);
+  std::vector<BlockSums> sums(blocks);
+  const double dt = config_.dt;
+  const double alpha = config_.damping == DampingModel::local ? config_.local_damping : 0.0;
+  const Vec3 g = config_.gravity;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    BlockSums s;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      Vec3 f = p.force[i] + p.mass[i] * g;
+      Vec3 tq = p.torque[i];
+      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
+        f += pair_force_[e];
+        tq += pair_torque_[e];
+      }
+      for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+        const std::uint32_t e = nl.reverse_entry[k];
+        f -= pair_force_[e];
+        tq += pair_arm_ratio_[e] * pair_torque_[e];
+      }
+      if (alpha > 0.0) {
+        const Vec3 fd = local_damping(f, p.velocity[i], alpha);
+        const Vec3 md = local_damping(tq, p.omega[i], alpha);
+        f += fd;
+        tq += md;
+        s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);
+        s.damp_forward += fd.dot(p.velocity[i] + dt * p.inv_mass[i] * f) +
+                          md.dot(p.omega[i] + dt * p.inv_inertia[i] * tq);
+      }
+      p.force[i] = f;
+      p.torque[i] = tq;
+      if (kick) {
+        p.velocity[i] += 0.5 * dt * p.inv_mass[i] * f;
+        p.omega[i] += 0.5 * dt * p.inv_inertia[i] * tq;
+      }
+      const Vec3 a = p.inv_mass[i] * f;
+      const Vec3 alpha_rot = p.inv_inertia[i] * tq;
+      s.kinetic_t += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - 0.25 * dt * dt * a.squaredNorm());
+      s.kinetic_r += 0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - 0.25 * dt * dt * alpha_rot.squaredNorm());
+      s.potential -= p.mass[i] * g.dot(p.position[i]);
+      if (s.nonfinite == UINT32_MAX && !(p.position[i].allFinite() && p.velocity[i].allFinite() &&
+                                          p.omega[i].allFinite() && f.allFinite()))
+        s.nonfinite = p.id[i];
+    }
+    sums[b] = s;
+  }
+  BlockSums total;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    total.kinetic_t += sums[b].kinetic_t;
+    total.kinetic_r += sums[b].kinetic_r;
+    total.potential += sums[b].potential;
+    total.damp_back += sums[b].damp_back;
+    total.damp_forward += sums[b].damp_forward;
+    if (total.nonfinite == UINT32_MAX) total.nonfinite = sums[b].nonfinite;
+  }
+  ledger_.kinetic_translation = total.kinetic_t;
+  ledger_.kinetic_rotation = total.kinetic_r;
+  if (!initialised_) gravity_potential0_ = total.potential;
+  ledger_.gravity_work = gravity_potential0_ - total.potential;
+  if (initialised_) step_damping_ -= 0.5 * dt * (previous_damping_power_forward_ + total.damp_back);
+  previous_damping_power_forward_ = total.damp_forward;
+  nonfinite_id_ = total.nonfinite;
+}
+
+void Simulation::trip(const std::string& what) {
+  std::ostringstream msg;
+  msg << "step " << step_ << " (t = " << time_ << " s): " << what << "; dt = " << config_.dt
+      << " s, dt_crit = " << critical_dt_ << " s, suggested dt <= " << 0.2 * critical_dt_ << " s (0.2 dt_crit)";
+  if (config_.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
+  if (!warned_) std::fprintf(stderr, "warning: %s\n", msg.str().c_str());
+  warned_ = true;
+}
+
+void Simulation::check_guards() {
+  const auto& p = particles_;
+  if (nonfinite_id_ != UINT32_MAX) {
+    const std::uint32_t i = p.index_of_id[nonfinite_id_];
+    trip("non-finite state of particle " + std::to_string(nonfinite_id_) + " at " + format_vec(p.position[i]) +
+         ", velocity " + format_vec(p.velocity[i]));
+  }
+  const GuardConfig& g = config_.guards;
+  if (max_overlap_.fraction > g.max_overlap_fraction) {
+    const Vec3 xa = p.position[p.index_of_id[max_overlap_.a]];
+    std::string other = max_overlap_.wall >= 0 ? "wall '" + walls_[max_overlap_.wall].name + "'"
+                                               : "particle " + std::to_string(max_overlap_.b) + " at " +
+                                                     format_vec(p.position[p.index_of_id[max_overlap_.b]]);
+    char frac[64];
+    std::snprintf(frac, sizeof frac, "%.3g", max_overlap_.fraction);
+    trip("overlap " + std::string(frac) + " of the smaller radius between particle " +
+         std::to_string(max_overlap_.a) + " at " + format_vec(xa) + " and " + other +
+         " exceeds guards.max_overlap_fraction = " + std::to_string(g.max_overlap_fraction));
+  }
+  // The time-centred mechanical energy is positive definite exactly while every contact mode obeys
+  // omega dt < 2; a negative value means the step is above the stability limit.
+  if (ledger_.mechanical() < -1e-9 * ledger_.scale) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.4g J", ledger_.mechanical());
+    trip("time-centred mechanical energy went negative (" + std::string(buf) +
+         "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
+  }
+  if (ledger_.relative_residual() > g.max_energy_residual) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", ledger_.residual(),
+                  ledger_.relative_residual(), ledger_.scale);
+    trip(std::string(buf) + ", above guards.max_energy_residual = " + std::to_string(g.max_energy_residual));
+  }
+}
+
+}  // namespace pressdem

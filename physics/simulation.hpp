@@ -1,0 +1,118 @@
+#pragma once
+/// The time loop: velocity Verlet (central differences) for translation and rotation of spheres,
+/// neighbour list upkeep, particle and wall contacts, damping, energy ledger and guards.
+///
+/// OpenMP strategy (race-free by construction, and the trajectory does not depend on the thread
+/// count): every write goes to memory owned by the loop index. Wall contacts loop over particles
+/// and write only that particle's force and wall history. Particle pairs are evaluated once per
+/// pair over the half list, writing only that entry's force/torque/history; a second loop over
+/// particles then gathers, in a fixed order, the entries of its own row and of its reverse list.
+/// Only scalar energy sums and wall loads are reduced across threads.
+#include <cstdint>
+#include <vector>
+
+#include "core/neighbour_list.hpp"
+#include "core/particle_store.hpp"
+#include "core/time_step.hpp"
+#include "geometry/wall.hpp"
+#include "physics/contact_observer.hpp"
+#include "physics/energy_ledger.hpp"
+#include "physics/simulation_config.hpp"
+
+namespace pressdem {
+
+/// Load the particles put on one wall in the current step.
+struct WallLoad {
+  Vec3 force = Vec3::Zero();    ///< total force on the wall (N)
+  Vec3 torque = Vec3::Zero();   ///< about the origin (N m); torque.z() is the axial (shaft) torque
+  double normal_force = 0.0;    ///< sum of compressive normal contact forces (N)
+  double power = 0.0;           ///< rate of work of the wall on the particles (W)
+  double work = 0.0;            ///< cumulative work on the particles (J)
+  int contacts = 0;
+};
+
+/// Receives control over wall velocities once per step, after the forces of the step are known.
+class WallController {
+ public:
+  virtual ~WallController() = default;
+  /// May change walls[k].motion.velocity / angular_velocity for the next step. dt in s.
+  virtual void update(std::vector<Wall>& walls, const std::vector<WallLoad>& loads, double dt) = 0;
+};
+
+/// Critical time step (s) of a scene: the stiffest contact mode its particles and walls can form.
+double scene_critical_dt(const SimulationConfig& config, const ParticleStore& particles, std::size_t wall_count);
+
+class Simulation {
+ public:
+  Simulation(SimulationConfig config, ParticleStore particles, std::vector<Wall> walls);
+
+  /// Advances one step of config().dt. Throws GuardTripped when a stop guard trips.
+  void step();
+  void run(std::uint64_t steps);
+
+  const SimulationConfig& config() const noexcept { return config_; }
+  const ParticleStore& particles() const noexcept { return particles_; }
+  ParticleStore& particles() noexcept { return particles_; }
+  const std::vector<Wall>& walls() const noexcept { return walls_; }
+  std::vector<Wall>& walls() noexcept { return walls_; }
+  const std::vector<WallLoad>& wall_loads() const noexcept { return wall_loads_; }
+  const NeighbourList& neighbours() const noexcept { return neighbours_; }
+  const EnergyLedger& ledger() const noexcept { return ledger_; }
+  std::uint64_t step_count() const noexcept { return step_; }
+  double time() const noexcept { return time_; }
+  /// Critical time step of this scene (s), see critical_time_step().
+  double critical_dt() const noexcept { return critical_dt_; }
+  /// Largest overlap / smaller radius of the last step (-).
+  double max_overlap_fraction() const noexcept { return max_overlap_.fraction; }
+
+  void set_observer(ContactObserver* observer) noexcept { observer_ = observer; }
+  void set_controller(WallController* controller) noexcept { controller_ = controller; }
+
+  /// Recomputes forces, ledger terms and wall candidates from the current state (used at start).
+  void initialise();
+
+ private:
+  struct OverlapRecord {
+    double fraction = 0.0;
+    std::uint32_t a = 0, b = 0;  ///< ids; b = UINT32_MAX for a wall contact
+    int wall = -1;
+  };
+  void kick_and_drift();
+  void maintain_neighbours();
+  void update_wall_candidates();
+  void compute_wall_contacts();
+  void compute_pair_contacts();
+  void gather_and_finish(bool kick);
+  void check_guards();
+  void trip(const std::string& what);
+
+  SimulationConfig config_;
+  ParticleStore particles_;
+  std::vector<Wall> walls_;
+  std::vector<WallLoad> wall_loads_;
+  std::vector<RigidMotion> wall_pose_at_build_;
+  NeighbourList neighbours_;
+  EnergyLedger ledger_;
+  ContactObserver* observer_ = nullptr;
+  WallController* controller_ = nullptr;
+
+  std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
+  std::vector<Vec3> pair_force_;                ///< per list entry: force on the row particle (N)
+  std::vector<Vec3> pair_torque_;               ///< per list entry: torque on the row particle (N m)
+  std::vector<double> pair_arm_ratio_;          ///< per entry: a_j / a_i, torque on partner = ratio * torque
+
+  double critical_dt_ = 0.0;
+  double pair_spring_energy_ = 0.0, wall_spring_energy_ = 0.0;
+  double step_slip_ = 0.0, step_damping_ = 0.0;
+  std::vector<double> previous_wall_power_;    ///< per wall, of the previous step (W)
+  double previous_damping_power_forward_ = 0.0;
+  double gravity_potential0_ = 0.0;
+  OverlapRecord max_overlap_;
+  std::uint32_t nonfinite_id_ = UINT32_MAX;
+  bool initialised_ = false;
+  std::uint64_t step_ = 0;
+  double time_ = 0.0;
+  bool warned_ = false;
+};
+
+}  // namespace pressdem

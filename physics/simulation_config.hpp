@@ -1,0 +1,27 @@
+#pragma once
+/// Numerical and physical settings of a run that are not particles or walls.
+#include "core/vec3.hpp"
+#include "physics/contact_law.hpp"
+#include "physics/guards.hpp"
+
+namespace pressdem {
+
+/// Damping models. `local` is Cundall's non-viscous damping (PFC): per component
+/// F_d = -alpha |F| sign(v) on the total unbalanced force, gravity included, and likewise on the
+/// torque; a freely falling ball therefore accelerates at (1 - alpha) g. `viscous` puts dashpots
+/// with the contact law's damping ratio on each contact.
+enum class DampingModel { none, local, viscous };
+
+struct SimulationConfig {
+  LinearContactLaw particle_contact;           ///< ball-ball law
+  LinearContactLaw wall_contact;               ///< ball-wall law
+  DampingModel damping = DampingModel::local;
+  double local_damping = 0.14;                 ///< alpha of the local model (-), 0 <= alpha < 1
+  Vec3 gravity = Vec3(0.0, -9.81, 0.0);        ///< m/s^2
+  double dt = 1e-5;                            ///< time step (s)
+  double skin = 0.0;                           ///< neighbour-list skin (m); 0 = 0.1 x smallest diameter
+  int resort_every_steps = 1000;               ///< re-sort particles by cell every this many steps (0 = never)
+  GuardConfig guards;
+};
+
+}  // namespace pressdem
