@@ -1,4 +1,5 @@
 add_library(pressdem_io STATIC
+  checkpoint.cpp
   progress.cpp
   scene_reader.cpp
   yaml_map.cpp

@@ -1,4 +1,6 @@
 add_library(pressdem_physics STATIC
+  press_measurements.cpp
+  servo_controller.cpp
   simulation.cpp
 )
 target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR})

@@ -168,8 +168,8 @@ void Simulation::compute_wall_contacts() {
   std::vector<BlockSums> sums(blocks);
   std::vector<WallLoad> loads(blocks * nw);
   const LinearContactLaw& law = config_.wall_contact;
-  const int threads = omp_get_max_threads();
-  if (observer_) observer_->begin_step(threads);
+  ContactObserver* const observer = initialised_ ? observer_ : nullptr;
+  if (observer) observer->begin_step(omp_get_max_threads());
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -224,8 +224,8 @@ void Simulation::compute_wall_contacts() {
             s.overlap_b = UINT32_MAX;
             s.overlap_wall = w;
           }
-          if (observer_)
-            observer_->on_wall(thread, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
+          if (observer)
+            observer->on_wall(thread, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
                                         res.normal_force, res.slip_energy});
         });
       }
@@ -279,6 +279,7 @@ void Simulation::compute_pair_contacts() {
   std::vector<BlockSums> sums(blocks);
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
+  ContactObserver* const observer = initialised_ ? observer_ : nullptr;
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -321,8 +322,8 @@ void Simulation::compute_pair_contacts() {
           s.overlap_b = p.id[j];
           s.overlap_wall = -1;
         }
-        if (observer_)
-          observer_->on_pair(thread, {static_cast<std::uint32_t>(i), j, xi - arm_i * nrm, res.normal_force,
+        if (observer)
+          observer->on_pair(thread, {static_cast<std::uint32_t>(i), j, xi - arm_i * nrm, res.normal_force,
                                       res.slip_energy});
       }
     }
@@ -450,6 +451,68 @@ void Simulation::check_guards() {
                   ledger_.relative_residual(), ledger_.scale);
     trip(std::string(buf) + ", above guards.max_energy_residual = " + std::to_string(g.max_energy_residual));
   }
+}
+
+}  // namespace pressdem
+
+namespace pressdem {
+
+SimulationState Simulation::save_state() const {
+  SimulationState s;
+  s.particles = particles_;
+  const auto& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i)
+    for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
+      if (nl.shear[e].squaredNorm() > 0.0)
+        s.pair_history.push_back({particles_.id[i], particles_.id[nl.partner[e]], nl.shear[e]});
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    s.wall_motion.push_back(walls_[k].motion);
+    s.wall_work.push_back(wall_loads_[k].work);
+  }
+  s.previous_wall_power = previous_wall_power_;
+  s.ledger = ledger_;
+  s.previous_damping_power_forward = previous_damping_power_forward_;
+  s.gravity_potential0 = gravity_potential0_;
+  s.step = step_;
+  s.time = time_;
+  return s;
+}
+
+void Simulation::restore_state(const SimulationState& s) {
+  if (s.wall_motion.size() != walls_.size())
+    throw std::invalid_argument("checkpoint has " + std::to_string(s.wall_motion.size()) + " walls, the scene " +
+                                std::to_string(walls_.size()));
+  particles_ = s.particles;
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    walls_[k].motion = s.wall_motion[k];
+    wall_loads_[k] = WallLoad{};
+    wall_loads_[k].work = s.wall_work[k];
+  }
+  neighbours_ = NeighbourList(config_.skin);
+  neighbours_.build(particles_);
+  // Put each pair's tangential history back on its (new) list entry, by id.
+  std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> by_low(particles_.size());
+  for (const PairHistoryRecord& r : s.pair_history) {
+    const bool a_low = r.id_a < r.id_b;
+    by_low[a_low ? r.id_a : r.id_b].push_back({a_low ? r.id_b : r.id_a, a_low ? r.shear : Vec3(-r.shear)});
+  }
+  auto& nl = neighbours_;
+  for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i)
+    for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
+      const std::uint32_t a = particles_.id[i], b = particles_.id[nl.partner[e]];
+      for (const auto& [high, shear] : by_low[std::min(a, b)])
+        if (high == std::max(a, b)) nl.shear[e] = a < b ? shear : Vec3(-shear);
+    }
+  update_wall_candidates();
+  wall_pose_at_build_.clear();
+  for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
+  previous_wall_power_ = s.previous_wall_power;
+  ledger_ = s.ledger;
+  previous_damping_power_forward_ = s.previous_damping_power_forward;
+  gravity_potential0_ = s.gravity_potential0;
+  step_ = s.step;
+  time_ = s.time;
+  initialised_ = true;
 }
 
 }  // namespace pressdem

@@ -31,6 +31,26 @@ struct WallLoad {
   int contacts = 0;
 };
 
+/// Tangential history of one particle pair, by ids: shear of a relative to b (m).
+struct PairHistoryRecord {
+  std::uint32_t id_a = 0, id_b = 0;
+  Vec3 shear = Vec3::Zero();
+};
+
+/// Everything a continued run needs to be bit-identical to an uninterrupted one.
+struct SimulationState {
+  ParticleStore particles;                 ///< incl. forces of the last step and wall histories
+  std::vector<PairHistoryRecord> pair_history;
+  std::vector<RigidMotion> wall_motion;
+  std::vector<double> wall_work;           ///< J, per wall
+  std::vector<double> previous_wall_power; ///< W, per wall
+  EnergyLedger ledger;
+  double previous_damping_power_forward = 0.0;
+  double gravity_potential0 = 0.0;
+  std::uint64_t step = 0;
+  double time = 0.0;
+};
+
 /// Receives control over wall velocities once per step, after the forces of the step are known.
 class WallController {
  public:
@@ -67,6 +87,10 @@ class Simulation {
 
   void set_observer(ContactObserver* observer) noexcept { observer_ = observer; }
   void set_controller(WallController* controller) noexcept { controller_ = controller; }
+
+  SimulationState save_state() const;
+  /// Continues from a saved state (instead of initialise()); the scene must have the same walls.
+  void restore_state(const SimulationState& state);
 
   /// Recomputes forces, ledger terms and wall candidates from the current state (used at start).
   void initialise();
