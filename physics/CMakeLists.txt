@@ -1,4 +1,5 @@
 add_library(pressdem_physics STATIC
+  fill.cpp
   press_measurements.cpp
   servo_controller.cpp
   simulation.cpp

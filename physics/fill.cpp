@@ -1,0 +1,174 @@
+#include "physics/fill.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <unordered_map>
+
+namespace pressdem {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Hash grid of placed balls for overlap checks while filling.
+class PlacementGrid {
+ public:
+  PlacementGrid(const ParticleStore& store, double cell) : cell_(cell), store_(store) {
+    for (std::size_t i = 0; i < store.size(); ++i) insert(static_cast<std::uint32_t>(i));
+  }
+  bool clear(const Vec3& x, double r, double gap) const {
+    const auto [cx, cy, cz] = cell_of(x);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
+          if (it == cells_.end()) continue;
+          for (std::uint32_t j : it->second) {
+            const double reach = r + store_.radius[j] + gap;
+            if ((store_.position[j] - x).squaredNorm() < reach * reach) return false;
+          }
+        }
+    return true;
+  }
+  void insert(std::uint32_t i) {
+    const auto [cx, cy, cz] = cell_of(store_.position[i]);
+    cells_[key(cx, cy, cz)].push_back(i);
+  }
+
+ private:
+  std::tuple<long, long, long> cell_of(const Vec3& x) const {
+    return {static_cast<long>(std::floor(x.x() / cell_)), static_cast<long>(std::floor(x.y() / cell_)),
+            static_cast<long>(std::floor(x.z() / cell_))};
+  }
+  static std::uint64_t key(long x, long y, long z) {
+    return (static_cast<std::uint64_t>(x & 0x1fffff) << 42) | (static_cast<std::uint64_t>(y & 0x1fffff) << 21) |
+           static_cast<std::uint64_t>(z & 0x1fffff);
+  }
+  double cell_;
+  const ParticleStore& store_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+bool clears_walls(const Vec3& x, double r, double gap, const std::vector<Wall>& walls) {
+  for (const Wall& w : walls)
+    if (w.signed_distance(x) < r + gap) return false;
+  return true;
+}
+
+/// Radii at which rings of balls fit between inner and outer radius.
+std::vector<double> ring_radii(const AnnulusRegion& region, double r, double gap) {
+  std::vector<double> radii;
+  for (double rho = region.inner_radius + r + gap; rho + r + gap <= region.outer_radius + 1e-12; rho += 2 * r + gap)
+    radii.push_back(rho);
+  return radii;
+}
+
+/// Angular step (rad) so that neighbours on a curve of radius rho and axial rise c per radian are
+/// a chord of at least `spacing` apart.
+double angular_step(double rho, double c, double spacing) {
+  double step = spacing / std::sqrt(rho * rho + c * c);
+  for (int k = 0; k < 60; ++k) {
+    const double chord2 = 2 * rho * rho * (1 - std::cos(step)) + c * c * step * step;
+    if (chord2 >= spacing * spacing) break;
+    step *= 1.01;
+  }
+  return step;
+}
+
+FillReport report(const AnnulusRegion& region, const std::vector<Wall>& walls, const ParticleStore& store,
+                  std::size_t first) {
+  FillReport rep;
+  rep.placed = store.size() - first;
+  rep.free_volume = free_volume(region, walls);
+  double vol = 0.0;
+  for (std::size_t i = first; i < store.size(); ++i) vol += 4.0 / 3.0 * kPi * std::pow(store.radius[i], 3);
+  rep.solid_fraction = rep.free_volume > 0 ? vol / rep.free_volume : 0.0;
+  return rep;
+}
+
+}  // namespace
+
+double AnnulusRegion::volume() const noexcept {
+  return kPi * (outer_radius * outer_radius - inner_radius * inner_radius) * (z_max - z_min);
+}
+
+double free_volume(const AnnulusRegion& region, const std::vector<Wall>& walls, std::size_t samples) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r0 = region.inner_radius, r1 = region.outer_radius;
+  std::size_t inside = 0;
+  for (std::size_t k = 0; k < samples; ++k) {
+    const double rho = std::sqrt(r0 * r0 + u(rng) * (r1 * r1 - r0 * r0));
+    const double t = 2 * kPi * u(rng);
+    const Vec3 x(rho * std::cos(t), rho * std::sin(t), region.z_min + u(rng) * (region.z_max - region.z_min));
+    if (clears_walls(x, 0.0, 0.0, walls)) ++inside;
+  }
+  return region.volume() * static_cast<double>(inside) / static_cast<double>(samples);
+}
+
+FillReport fill_structured(const StructuredFill& f, const std::vector<Wall>& walls, double density,
+                           ParticleStore& store) {
+  const std::size_t first = store.size();
+  const double r = f.radius;
+  const double gap = f.gap > 0 ? f.gap : 0.02 * r;
+  const double spacing = 2 * r + gap;
+  PlacementGrid grid(store, 2 * r + gap);
+  auto try_place = [&](const Vec3& x) {
+    if (x.z() - r < f.region.z_min - 1e-12 || x.z() + r > f.region.z_max + 1e-12) return;
+    if (!clears_walls(x, r, gap, walls) || !grid.clear(x, r, gap)) return;
+    store.add(x, f.velocity, r, density);
+    grid.insert(static_cast<std::uint32_t>(store.size() - 1));
+  };
+  const std::vector<double> radii = ring_radii(f.region, r, gap);
+  const double c = f.pitch / (2 * kPi);
+  // Helices of the worm's pitch: one every `spacing` of axial phase covers the whole channel.
+  if (f.helix_z_max > f.helix_z_min && f.pitch > 0) {
+    const int phases = std::max(1, static_cast<int>(std::floor(f.pitch / spacing)));
+    for (double rho : radii) {
+      const double dt = angular_step(rho, c, spacing);
+      for (int k = 0; k < phases; ++k) {
+        const double z0 = f.helix_z_min + r + gap + k * f.pitch / phases;
+        for (double t = 0.0; z0 + c * t < f.helix_z_max; t += dt)
+          try_place({rho * std::cos(t), rho * std::sin(t), z0 + c * t});
+      }
+    }
+  }
+  // Circles perpendicular to the axis outside the worm section.
+  for (double z = f.region.z_min + r + gap; z + r <= f.region.z_max + 1e-12; z += spacing) {
+    if (z + r > f.helix_z_min && z - r < f.helix_z_max) continue;
+    for (double rho : radii) {
+      const double dt = angular_step(rho, 0.0, spacing);
+      const int n = static_cast<int>(std::floor(2 * kPi / dt));
+      for (int k = 0; k < n; ++k) {
+        const double t = 2 * kPi * k / n;
+        try_place({rho * std::cos(t), rho * std::sin(t), z});
+      }
+    }
+  }
+  return report(f.region, walls, store, first);
+}
+
+FillReport fill_random(const RandomFill& f, const std::vector<Wall>& walls, double density, ParticleStore& store) {
+  const std::size_t first = store.size();
+  const double r = f.radius;
+  const double ball_volume = 4.0 / 3.0 * kPi * r * r * r;
+  std::uint64_t target = f.count;
+  if (target == 0) target = static_cast<std::uint64_t>(f.solid_fraction * free_volume(f.region, walls) / ball_volume);
+  PlacementGrid grid(store, 2 * r);
+  std::mt19937_64 rng(f.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r0 = f.region.inner_radius + r, r1 = f.region.outer_radius - r;
+  for (std::uint64_t attempt = 0; attempt < f.max_attempts && store.size() - first < target; ++attempt) {
+    const double rho = std::sqrt(r0 * r0 + u(rng) * (r1 * r1 - r0 * r0));
+    const double t = 2 * kPi * u(rng);
+    const Vec3 x(rho * std::cos(t), rho * std::sin(t), f.region.z_min + r + u(rng) * (f.region.z_max - f.region.z_min - 2 * r));
+    if (!clears_walls(x, r, 0.0, walls) || !grid.clear(x, r, 0.0)) continue;
+    store.add(x, f.velocity, r, density);
+    grid.insert(static_cast<std::uint32_t>(store.size() - 1));
+  }
+  return report(f.region, walls, store, first);
+}
+
+}  // namespace pressdem
