@@ -1,0 +1,47 @@
+#pragma once
+/// The dense-bed benchmark scene: a simple-cubic lattice of 7 mm balls at spacing 6.99 mm in a
+/// box of six plane walls, as in ../shared/peers/lammps_bed.in (gravity -z, dt = 1e-5 s).
+#include <vector>
+
+#include "physics/simulation.hpp"
+
+namespace pressdem::bench {
+
+struct Bed {
+  SimulationConfig config;
+  ParticleStore particles;
+  std::vector<Wall> walls;
+};
+
+inline Bed make_bed(int nx, int ny, int nz) {
+  Bed b;
+  const double d = 0.007, spacing = 0.00699;
+  b.config.particle_contact = {2000.0, 2000.0, 0.1, 0.0, false};
+  b.config.wall_contact = b.config.particle_contact;
+  b.config.damping = DampingModel::local;
+  b.config.local_damping = 0.14;
+  b.config.gravity = Vec3(0, 0, -9.81);
+  b.config.dt = 1e-5;
+  b.config.skin = 0.001;
+  b.particles.reserve(static_cast<std::size_t>(nx) * ny * nz);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        b.particles.add(Vec3(spacing * (i + 0.5), spacing * (j + 0.5), spacing * (k + 0.5)), Vec3::Zero(), d / 2, 500.0);
+  const double lx = nx * d, ly = ny * d, lz = nz * d * 1.2;
+  auto plane = [&](const char* name, Vec3 point, Vec3 normal) {
+    Wall w;
+    w.name = name;
+    w.shape = Plane{point, normal};
+    b.walls.push_back(w);
+  };
+  plane("x_low", Vec3::Zero(), Vec3::UnitX());
+  plane("x_high", Vec3(lx, 0, 0), -Vec3::UnitX());
+  plane("y_low", Vec3::Zero(), Vec3::UnitY());
+  plane("y_high", Vec3(0, ly, 0), -Vec3::UnitY());
+  plane("floor", Vec3::Zero(), Vec3::UnitZ());
+  plane("lid", Vec3(0, 0, lz), -Vec3::UnitZ());
+  return b;
+}
+
+}  // namespace pressdem::bench
