@@ -1,0 +1,144 @@
+/// Bad scene files are refused with a message naming file, line, key, what was found and what was
+/// expected (DESIGN.md section 8), and the CLI exits with status 2 without creating a results folder.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "io/scene.hpp"
+#include "io/yaml_map.hpp"
+
+using namespace pressdem;
+
+namespace {
+
+/// A valid one-ball scene; the line numbers below are quoted by the tests.
+const std::string kGoodScene =
+    "name: ball_drop\n"                                  // 1
+    "material:\n"                                        // 2
+    "  density: 500\n"                                   // 3
+    "  normal_stiffness: 2000\n"                         // 4
+    "  shear_stiffness: 2000\n"                          // 5
+    "  friction: 0.1\n"                                  // 6
+    "damping:\n"                                         // 7
+    "  model: local\n"                                   // 8
+    "  coefficient: 0.14\n"                              // 9
+    "gravity: [0, 0, -9.81]\n"                           // 10
+    "particles:\n"                                       // 11
+    "  - ball:\n"                                        // 12
+    "      position: [0, 0, 0.01]\n"                     // 13
+    "      radius: 0.0035\n"                             // 14
+    "walls:\n"                                           // 15
+    "  - {name: floor, type: plane, point: [0, 0, 0], normal: [0, 0, 1]}\n"  // 16
+    "time:\n"                                            // 17
+    "  dt: 1.0e-5\n"                                     // 18
+    "  steps: 10\n";                                     // 19
+
+/// kGoodScene with line `line` (1-based) replaced by `text` ("" deletes it).
+std::string with_line(int line, const std::string& text) {
+  std::string out;
+  std::size_t start = 0;
+  for (int k = 1; start < kGoodScene.size(); ++k) {
+    const std::size_t end = kGoodScene.find('\n', start);
+    const std::string original = kGoodScene.substr(start, end - start);
+    if (k != line) out += original + "\n";
+    else if (!text.empty()) out += text + "\n";
+    start = end + 1;
+  }
+  return out;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no SceneError thrown)";
+}
+
+struct BadScene {
+  const char* what;
+  std::string text;
+  std::vector<std::string> substrings;
+};
+
+std::vector<BadScene> bad_scenes() {
+  return {
+      {"unknown key with a did-you-mean suggestion", with_line(6, "  frction: 0.1"),
+       {"bad.yaml:6: material.frction: unknown key (did you mean 'friction'?)"}},
+      {"unknown top-level key", with_line(10, "gravty: [0, 0, -9.81]"),
+       {"bad.yaml:10: gravty: unknown key (did you mean 'gravity'?)"}},
+      {"negative stiffness", with_line(4, "  normal_stiffness: -2000"),
+       {"bad.yaml:4: material.normal_stiffness: found '-2000', expected a number > 0"}},
+      {"missing density", with_line(3, ""),
+       {"bad.yaml:", "material.density: found nothing (the key is required), expected a number > 0"}},
+      {"wrong type: text for a number", with_line(14, "      radius: big"),
+       {"bad.yaml:14: particles[0].ball.radius: found 'big', expected a number > 0"}},
+      {"wrong type: scalar for a vector", with_line(10, "gravity: 9.81"),
+       {"bad.yaml:10: gravity: found '9.81', expected a list of 3 numbers [x, y, z]"}},
+      {"wrong choice with a suggestion", with_line(8, "  model: locall"),
+       {"bad.yaml:8: damping.model: found 'locall', expected one of local, viscous, none (did you mean 'local'?)"}},
+      // dt_crit of a 7 mm, 500 kg/m^3 ball on a wall, kn = ks = 2000 N/m: 2 / sqrt(3.5 ks / m) = 2.265e-4 s
+      {"dt above the critical step", with_line(18, "  dt: 1.0e-3"),
+       {"bad.yaml:18: time.dt: found '1.0e-3', expected a time step <= dt_crit = 0.000226", "force_dt"}},
+  };
+}
+
+}  // namespace
+
+TEST_CASE("the reference scene parses", "[unit][scene]") {
+  const Scene s = parse_scene(kGoodScene, "good.yaml");
+  REQUIRE(s.particles.size() == 1);
+  REQUIRE(s.walls.size() == 1);
+  REQUIRE(s.steps == 10);
+  REQUIRE(s.config.dt == 1e-5);
+  REQUIRE(s.dt_critical == Approx(2.2653e-4).epsilon(1e-4));
+}
+
+TEST_CASE("bad scenes throw SceneError naming file, line and key", "[unit][scene]") {
+  for (const BadScene& b : bad_scenes()) {
+    INFO(b.what);
+    const std::string message = error_of(b.text);
+    INFO("message: " << message);
+    for (const std::string& s : b.substrings) CHECK(message.find(s) != std::string::npos);
+  }
+}
+
+TEST_CASE("pressdem run on a bad scene exits 2 and writes no results", "[unit][scene][cli]") {
+  namespace fs = std::filesystem;
+  const fs::path work = fs::temp_directory_path() / ("pressdem_bad_scene_" + std::to_string(::getpid()));
+  fs::remove_all(work);
+  fs::create_directories(work);
+  auto run_cli = [&](const std::string& command, const std::string& text) {
+    {
+      std::ofstream out(work / "scene.yaml");
+      out << text;
+    }
+    const std::string line = "cd '" + work.string() + "' && '" + PRESSDEM_BINARY + "' " + command +
+                             " scene.yaml > out.txt 2> err.txt";
+    const int status = std::system(line.c_str());
+    REQUIRE(WIFEXITED(status));
+    return WEXITSTATUS(status);
+  };
+  // positive control: the good scene passes `check`
+  REQUIRE(run_cli("check", kGoodScene) == 0);
+  for (const BadScene& b : bad_scenes()) {
+    INFO(b.what);
+    CHECK(run_cli("run", b.text) == 2);
+    std::ifstream err(work / "err.txt");
+    const std::string stderr_text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+    std::string expected = b.substrings.front();
+    expected.replace(expected.find("bad.yaml"), 8, "scene.yaml");
+    INFO("stderr: " << stderr_text);
+    CHECK(stderr_text.find(expected) != std::string::npos);
+    CHECK_FALSE(fs::exists(work / "results"));
+  }
+  fs::remove_all(work);
+}
