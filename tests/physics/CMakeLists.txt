@@ -1,0 +1,4 @@
+pressdem_add_test(physics_impact
+  SOURCES test_impact.cpp
+  LABELS physics
+  LIBS pressdem_physics)

@@ -1,0 +1,89 @@
+#pragma once
+/// Small scenes shared by the analytic physics tests: the reference 7 mm ball of the oil-press study
+/// (radius 3.5 mm, 500 kg/m^3, kn = ks = 2000 N/m, Table 1 of the paper) on a plane or against
+/// another ball, with an energy-ledger watcher.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/particle_store.hpp"
+#include "geometry/wall.hpp"
+#include "physics/simulation.hpp"
+
+namespace pressdem::test {
+
+inline constexpr double kRadius = 0.0035;    ///< m
+inline constexpr double kDensity = 500.0;    ///< kg/m^3
+inline constexpr double kStiffness = 2000.0; ///< N/m, normal and shear
+inline const double kMass = kDensity * 4.0 / 3.0 * std::numbers::pi * kRadius * kRadius * kRadius;  ///< 8.98e-5 kg
+inline const double kInertia = 0.4 * kMass * kRadius * kRadius;  ///< solid sphere, kg m^2
+
+/// Undamped, gravity-free, kn = ks = 2000 N/m, friction mu, dt = 1e-6 s (dt_crit / 226 against a wall).
+inline SimulationConfig base_config(double friction = 0.1) {
+  SimulationConfig c;
+  LinearContactLaw law;
+  law.kn = kStiffness;
+  law.ks = kStiffness;
+  law.friction = friction;
+  c.particle_contact = law;
+  c.wall_contact = law;
+  c.damping = DampingModel::none;
+  c.local_damping = 0.0;
+  c.gravity = Vec3::Zero();
+  c.dt = 1e-6;
+  c.guards.max_energy_residual = 0.5;  // the tests measure the residual themselves (LedgerWatch)
+  return c;
+}
+
+/// The plane z = 0, free side z > 0.
+inline Wall floor_plane() {
+  Wall w;
+  w.name = "floor";
+  w.shape = Plane{Vec3::Zero(), Vec3::UnitZ()};
+  return w;
+}
+
+/// Largest |ledger residual| / reference energy seen over a run.
+struct LedgerWatch {
+  double reference = 0.0;  ///< J
+  double worst = 0.0;      ///< -
+  void observe(const Simulation& s) { worst = std::max(worst, std::abs(s.ledger().residual()) / reference); }
+};
+
+/// Times the contact and the normal velocities of one collision. gap(sim) < 0 while in contact; the
+/// contact time is measured between the crossings of gap = 0 of the free flight lines before and after
+/// (linear interpolation, exact for free flight). per_step(sim) is called after every step.
+struct Collision {
+  double t_in = -1.0, t_out = -1.0;
+  double contact_time() const { return t_out - t_in; }
+  std::uint64_t steps_in_contact = 0;
+};
+
+template <class Gap, class PerStep>
+Collision collide(Simulation& sim, Gap&& gap, PerStep&& per_step, std::uint64_t max_steps = 100000,
+                  int steps_after = 20) {
+  Collision c;
+  sim.initialise();
+  const double dt = sim.config().dt;
+  double g_prev = gap(sim);
+  double t_prev = sim.time();
+  int after = -1;
+  for (std::uint64_t k = 0; k < max_steps && after != 0; ++k) {
+    sim.step();
+    per_step(sim);
+    const double g = gap(sim);
+    if (g < 0.0) ++c.steps_in_contact;
+    if (c.t_in < 0.0 && g_prev >= 0.0 && g < 0.0) c.t_in = t_prev + dt * g_prev / (g_prev - g);
+    if (c.t_in >= 0.0 && c.t_out < 0.0 && g_prev < 0.0 && g >= 0.0) {
+      c.t_out = t_prev + dt * (-g_prev) / (g - g_prev);
+      after = steps_after;
+    }
+    if (after > 0) --after;
+    g_prev = g;
+    t_prev = sim.time();
+  }
+  return c;
+}
+
+}  // namespace pressdem::test
