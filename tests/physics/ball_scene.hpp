@@ -7,6 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include <omp.h>
+
 #include "core/particle_store.hpp"
 #include "geometry/wall.hpp"
 #include "physics/simulation.hpp"
@@ -18,6 +20,10 @@ inline constexpr double kDensity = 500.0;    ///< kg/m^3
 inline constexpr double kStiffness = 2000.0; ///< N/m, normal and shear
 inline const double kMass = kDensity * 4.0 / 3.0 * std::numbers::pi * kRadius * kRadius * kRadius;  ///< 8.98e-5 kg
 inline const double kInertia = 0.4 * kMass * kRadius * kRadius;  ///< solid sphere, kg m^2
+
+/// One or two balls gain nothing from threads, and on a loaded machine idle OpenMP threads cost more
+/// than the work: the single-ball tests run on one thread.
+inline void single_thread() { omp_set_num_threads(1); }
 
 /// Undamped, gravity-free, kn = ks = 2000 N/m, friction mu, dt = 1e-6 s (dt_crit / 226 against a wall).
 inline SimulationConfig base_config(double friction = 0.1) {

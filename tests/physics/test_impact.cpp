@@ -26,6 +26,7 @@ double floor_gap(const Simulation& s) { return s.particles().position[0].z() - s
 }  // namespace
 
 TEST_CASE("undamped normal impact on a plane: e = 1, contact time pi sqrt(m/k)", "[physics][impact]") {
+  single_thread();
   // Linear spring: half a period of the undamped oscillator, t_c = pi sqrt(m/k) (Johnson 1985; any DEM
   // text, e.g. Cundall & Strack 1979), elastic: restitution 1.
   const double v0 = 0.5;
@@ -43,6 +44,7 @@ TEST_CASE("undamped normal impact on a plane: e = 1, contact time pi sqrt(m/k)",
 }
 
 TEST_CASE("ball-ball head-on: contact time pi sqrt(m_eff/k), m_eff = m/2", "[physics][impact]") {
+  single_thread();
   // Two equal balls: reduced mass m/2, t_c = pi sqrt(m / (2k)) = 4.707e-4 s; elastic, so the relative
   // velocity reverses with restitution 1 (Johnson 1985).
   const double expected_tc = pi * std::sqrt(kMass / (2.0 * kStiffness));
@@ -80,6 +82,7 @@ TEST_CASE("ball-ball head-on: contact time pi sqrt(m_eff/k), m_eff = m/2", "[phy
 }
 
 TEST_CASE("local damping 0.14: e = sqrt((1-a)/(1+a)), asymmetric half periods", "[physics][impact][damping]") {
+  single_thread();
   // Cundall's local damping (PFC manual, "local damping"): the damping force -a|F|sign(v) stiffens the
   // loading half (k(1+a)) and softens the unloading half (k(1-a)) of the contact, so
   // e = sqrt((1-a)/(1+a)) = 0.8686 and t_c = pi/2 (sqrt(m/(k(1+a))) + sqrt(m/(k(1-a)))) = 6.706e-4 s.
@@ -107,6 +110,7 @@ TEST_CASE("local damping 0.14: e = sqrt((1-a)/(1+a)), asymmetric half periods", 
 }
 
 TEST_CASE("viscous damping ratio 0.14: e = exp(-pi z / sqrt(1 - z^2))", "[physics][impact][damping]") {
+  single_thread();
   // Damped linear oscillator with c = 2 z sqrt(m k): the overlap returns to zero after half a damped
   // period pi / (w sqrt(1 - z^2)) with the velocity scaled by exp(-pi z / sqrt(1 - z^2)) = 0.6413
   // (any vibrations text; Tsuji et al. 1992 for DEM).
@@ -153,6 +157,7 @@ TEST_CASE("viscous damping ratio 0.14: e = exp(-pi z / sqrt(1 - z^2))", "[physic
 }
 
 TEST_CASE("oblique impact in gross sliding: tangential impulse mu (1+e) m vn", "[physics][impact][friction]") {
+  single_thread();
   // Gross sliding throughout the contact (Maw, Barber & Fawcett 1976; Thornton & Yin 1991, regime of
   // large tangential to normal velocity ratio): the friction impulse is mu times the normal impulse, so
   // vt' = vt - mu (1+e) vn and, with I = 2/5 m R^2 and lever arm R, R w' = (5/2) mu (1+e) vn. The slip
