@@ -1,0 +1,179 @@
+#include "geometry/helicoid_distance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace pressdem::helicoid {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+constexpr int kMaxIterations = 100;
+}  // namespace
+
+WellProfile::WellProfile(double r, double r_root, double r_tip, double c) noexcept
+    : r_(r), r2_(r * r), r_root_(r_root), r_tip_(r_tip), c2_(c * c) {
+  // Breakpoints of h on [0, pi] (see the header): tip clamped on [0, uR], unclamped on [uR, uc]
+  // (convex while cos 2u > -c^2/r^2), root clamped on [uc, pi] (convex while cos u > -c^2/(r r_root)).
+  uc_ = r > r_root ? std::acos(r_root / r) : 0.0;
+  const double u_tip = r > r_tip ? std::acos(r_tip / r) : 0.0;
+  const double uq = r2_ > c2_ ? 0.5 * std::acos(-c2_ / r2_) : 0.5 * kPi;
+  a1_ = std::clamp(uq, u_tip, uc_);
+  up_ = r * r_root > c2_ ? std::acos(-c2_ / (r * r_root)) : kPi;
+  merged_ = a1_ >= uc_;
+}
+
+void WellProfile::eval(double u, double s, Eval& e) const noexcept {
+  const double su = std::sin(u), cu = std::cos(u);
+  const double w = r_ * cu;
+  const double du = u - s;
+  double h, hpp, rho;
+  if (w < r_root_ || w > r_tip_) {
+    rho = w < r_root_ ? r_root_ : r_tip_;
+    const double dx = r_ - rho * cu, dy = rho * su;
+    h = dx * dx + dy * dy;
+    hpp = 2.0 * r_ * rho * cu;
+  } else {
+    rho = w;
+    h = r2_ * su * su;
+    hpp = 2.0 * r_ * (rho * cu - r_ * su * su);
+  }
+  e.d = h + c2_ * du * du;
+  e.d1 = 2.0 * r_ * rho * su + 2.0 * c2_ * du;
+  e.d2 = hpp + 2.0 * c2_;
+}
+
+double WellProfile::derivative(double u, double s) const noexcept {
+  const double su = std::sin(u), cu = std::cos(u);
+  const double rho = std::clamp(r_ * cu, r_root_, r_tip_);
+  return 2.0 * r_ * rho * su + 2.0 * c2_ * (u - s);
+}
+
+double WellProfile::profile_h(double u) const noexcept {
+  const double su = std::sin(u), cu = std::cos(u);
+  const double w = r_ * cu;
+  if (w >= r_root_ && w <= r_tip_) return r2_ * su * su;
+  const double rho = w < r_root_ ? r_root_ : r_tip_;
+  const double dx = r_ - rho * cu, dy = rho * su;
+  return dx * dx + dy * dy;
+}
+
+double WellProfile::distance2(double u, double s, double& rho) const noexcept {
+  const double su = std::sin(u), cu = std::cos(u);
+  const double w = r_ * cu;
+  const double du = u - s;
+  if (w >= r_root_ && w <= r_tip_) {
+    rho = w;
+    return r2_ * su * su + c2_ * du * du;
+  }
+  rho = w < r_root_ ? r_root_ : r_tip_;
+  const double dx = r_ - rho * cu, dy = rho * su;
+  return dx * dx + dy * dy + c2_ * du * du;
+}
+
+void WellProfile::fill(double u, double s, Minimum& m, int end) const noexcept {
+  const double su = std::sin(u), cu = std::cos(u);
+  const double w = r_ * cu;
+  const double du = u - s;
+  m.u = u;
+  m.sin_u = su;
+  m.cos_u = cu;
+  m.end = end;
+  if (w >= r_root_ && w <= r_tip_) {
+    m.rho = w;
+    m.rho_clamped = false;
+    m.d2 = r2_ * su * su + c2_ * du * du;
+  } else {
+    m.rho = w < r_root_ ? r_root_ : r_tip_;
+    m.rho_clamped = true;
+    const double dx = r_ - m.rho * cu, dy = m.rho * su;
+    m.d2 = dx * dx + dy * dy + c2_ * du * du;
+  }
+}
+
+bool WellProfile::in_concave_zone(double u) const noexcept {
+  const double a = std::abs(u);
+  if (a > up_) return true;
+  return !merged_ && a > a1_ && a < uc_;
+}
+
+void WellProfile::point_candidate(double s, double u, int end, Minimum& best) const noexcept {
+  double rho;
+  const double d2 = distance2(u, s, rho);
+  if (d2 < best.d2) fill(u, s, best, end);
+}
+
+void WellProfile::convex_piece(double s, double pl, double ph, double ul, double uh, Minimum& best) const noexcept {
+  const double lo0 = std::max(pl, ul), hi0 = std::min(ph, uh);
+  if (lo0 > hi0) return;
+  // Lower bound: h is even and nondecreasing in |u|; the quadratic is bounded by its distance to s.
+  const double unear = (lo0 <= 0.0 && hi0 >= 0.0) ? 0.0 : (hi0 < 0.0 ? hi0 : lo0);
+  const double gap = s < lo0 ? lo0 - s : (s > hi0 ? s - hi0 : 0.0);
+  const double bound = (unear == 0.0 ? profile_h(0.0) : profile_h(unear)) + c2_ * gap * gap;
+  if (bound >= best.d2) return;
+  const int end_lo = lo0 == ul ? -1 : 0, end_hi = hi0 == uh ? 1 : 0;
+  if (lo0 == hi0) {
+    point_candidate(s, lo0, end_lo, best);
+    return;
+  }
+  // D is convex here: D' increases, so the signs of D' at the ends locate the minimum.
+  const double f_lo = derivative(lo0, s);
+  if (f_lo >= 0.0) {
+    point_candidate(s, lo0, end_lo, best);
+    return;
+  }
+  const double f_hi = derivative(hi0, s);
+  if (f_hi <= 0.0) {
+    point_candidate(s, hi0, end_hi, best);
+    return;
+  }
+  double lo = lo0, hi = hi0;
+  // Start: the root of the linearised derivative near u = 0, else the secant (regula falsi) point.
+  double u;
+  if (lo0 <= 0.0 && hi0 >= 0.0) {
+    const double rho0 = std::clamp(r_, r_root_, r_tip_);
+    u = c2_ * s / (r_ * rho0 + c2_);
+  } else {
+    u = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+  }
+  if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
+  Eval e{};
+  for (int it = 0; it < kMaxIterations; ++it) {
+    eval(u, s, e);
+    if (e.d1 < 0.0) {
+      lo = u;
+    } else if (e.d1 > 0.0) {
+      hi = u;
+    } else {
+      break;
+    }
+    double next = e.d2 > 0.0 ? u - e.d1 / e.d2 : 0.5 * (lo + hi);
+    const bool newton = next > lo && next < hi;
+    if (!newton) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - u);
+    u = next;
+    if ((newton && step < 1e-10) || hi - lo < 1e-15) break;
+  }
+  point_candidate(s, u, 0, best);
+}
+
+void WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
+  if (ul > uh) return;
+  if (merged_) {
+    convex_piece(s, -up_, up_, ul, uh, best);
+  } else {
+    convex_piece(s, -a1_, a1_, ul, uh, best);
+    if (s >= 0.0) {
+      convex_piece(s, uc_, up_, ul, uh, best);
+      convex_piece(s, -up_, -uc_, ul, uh, best);
+    } else {
+      convex_piece(s, -up_, -uc_, ul, uh, best);
+      convex_piece(s, uc_, up_, ul, uh, best);
+    }
+  }
+  // Ends of the interval that fall in a concave zone are the only other candidates there.
+  if (in_concave_zone(ul)) point_candidate(s, ul, -1, best);
+  if (uh != ul && in_concave_zone(uh)) point_candidate(s, uh, 1, best);
+}
+
+}  // namespace pressdem::helicoid

@@ -1,0 +1,240 @@
+// ThreadSolid against the brute-force reference (brute_force.hpp) on the reference geometry
+// (DESIGN.md 7): R = 30 mm, r_root = 15 mm, P = 50 mm, z in [0, 0.3], beta in {0, 22.5, 45, 90, 112.5} deg.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <set>
+
+#include "thread_fixtures.hpp"
+
+using namespace pressdem;
+using namespace pressdem::test;
+
+namespace {
+
+const double kBetas[] = {0.0, 22.5, 45.0, 90.0, 112.5};
+
+// Parameters of a surface point q on face `feature` of section s (inverse of add_thread_patches),
+// and the face's parameter box; returns false when q is not on that face within 1e-12 m.
+bool face_params(const ThreadSpec& s, int feature, const Vec3& q, Patch& face, double& u, double& v) {
+  std::vector<Patch> all;
+  add_thread_patches(s, all);
+  const double c = s.pitch / (2.0 * kPi), beta = s.thickness_angle;
+  u = std::hypot(q.x(), q.y());
+  if (feature == 2 && beta > 0.0) {
+    face = all.back();
+    v = q.z();
+  } else {
+    const double dz = (feature == 1 && beta > 0.0) ? c * beta : 0.0;
+    v = (q.z() + dz - s.z_start) / c;
+    face = all.front();
+    face.feature = feature;
+    face.v0 = (feature == 1 && beta > 0.0) ? beta : 0.0;
+    face.v1 = (s.z_end - s.z_start) / c;
+    if (feature == 2) v = face.v1;  // zero-thickness end edge
+    face.X = [=](double rho, double lam) {
+      const double th = s.start_angle + s.hand * lam;
+      return Vec3(rho * std::cos(th), rho * std::sin(th), s.z_start + c * lam - dz);
+    };
+  }
+  const double tol = 1e-12;
+  if (u < face.u0 - tol || u > face.u1 + tol || v < face.v0 - 1e-10 || v > face.v1 + 1e-10) return false;
+  return (face.X(std::clamp(u, face.u0, face.u1), std::clamp(v, face.v0, face.v1)) - q).norm() < tol;
+}
+
+// True when no move of size eps in parameter space (clamped to the face) brings the face closer to p.
+bool is_local_min(const Patch& face, const Vec3& p, double u, double v) {
+  const double f0 = (face.X(u, v) - p).squaredNorm();
+  for (double e : {1e-6, 1e-8}) {
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        const double a = std::clamp(u + i * e, face.u0, face.u1);
+        const double b = std::clamp(v + j * e / 0.03, std::min(face.v0, face.v1), std::max(face.v0, face.v1));
+        if ((face.X(a, b) - p).squaredNorm() < f0 - 1e-18) return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("ThreadSolid closest point and signed distance match brute force", "[geometry][thread]") {
+  Rng rng;
+  for (double beta : kBetas) {
+    for (int hand : {1, -1}) {
+      const ThreadSpec spec = reference_spec(beta, hand);
+      const ThreadSolid thread(spec);
+      std::vector<Patch> patches;
+      add_thread_patches(spec, patches);
+      int compared_points = 0;
+      for (const Vec3& p : thread_test_points(spec, rng, 3)) {
+        const SurfacePoint sp = thread.closest(p);
+        const BruteHit ref = brute_closest(patches, p);
+        INFO("beta " << beta << " hand " << hand << " p " << p.transpose() << " mine " << sp.distance << " at "
+                     << sp.point.transpose() << " f" << sp.feature << " ref " << ref.d << " at "
+                     << ref.q.transpose() << " f" << ref.feature);
+        REQUIRE(std::abs(std::abs(sp.distance) - ref.d) < 1e-9);
+        // Sign: negative exactly inside the material (definition-level membership test).
+        if (std::abs(sp.distance) > 1e-12) REQUIRE((sp.distance < 0.0) == brute_inside(spec, p));
+        REQUIRE(std::abs((sp.point - p).norm() - std::abs(sp.distance)) < 1e-12);
+        if (ref.second - ref.d > 1e-7) {
+          REQUIRE((sp.point - ref.q).norm() < 1e-9);
+          ++compared_points;
+        }
+        // The normal is the unit direction from the surface to the free side.
+        REQUIRE(std::abs(sp.normal.norm() - 1.0) < 1e-12);
+        if (std::abs(sp.distance) > 1e-9) {
+          const Vec3 dir = (p - sp.point) / sp.distance;
+          REQUIRE((sp.normal - dir).norm() < 1e-7);
+        }
+      }
+      INFO("points compared " << compared_points);
+      CHECK(compared_points > 80);
+    }
+  }
+}
+
+TEST_CASE("ThreadSolid normal is the analytic helicoid normal and continuous", "[geometry][thread]") {
+  Rng rng;
+  for (double beta : kBetas) {
+    for (int hand : {1, -1}) {
+      const ThreadSpec spec = reference_spec(beta, hand);
+      const ThreadSolid thread(spec);
+      const double c = spec.pitch / (2.0 * kPi);
+      int face_contacts = 0;
+      for (int i = 0; i < 200; ++i) {
+        const Vec3 p = rng.cyl(rng.uni(0.016, 0.029), rng.uni(-kPi, kPi), rng.uni(0.02, 0.27));
+        const SurfacePoint sp = thread.closest(p);
+        if (sp.feature > 1) continue;
+        const double rho = std::hypot(sp.point.x(), sp.point.y());
+        if (rho < kRoot + 1e-6 || rho > kR - 1e-6 || sp.point.z() > kZ1 - 0.01 || sp.point.z() < kZ0 + 1e-6) continue;
+        ++face_contacts;
+        // Analytic normal of the face (rho cos t, rho sin t, z0 + h c t): X_rho x X_t = (h c sin t, -h c cos t, rho).
+        const double t = std::atan2(sp.point.y(), sp.point.x());
+        const Vec3 a = Vec3(hand * c * std::sin(t), -hand * c * std::cos(t), rho).normalized();
+        INFO("p " << p.transpose() << " feature " << sp.feature);
+        REQUIRE(sp.normal.cross(a).norm() < 1e-12);
+        // Orientation: the front face (and the +z side of a zero-thickness helicoid) faces +z.
+        REQUIRE((sp.normal.z() > 0.0) == (sp.feature == 0));
+        // Continuity: a move of 1e-7 m changes the normal by O(1e-7 / distance), no jump.
+        const Vec3 p2 = p + 1e-7 * rng.unit();
+        const SurfacePoint sp2 = thread.closest(p2);
+        REQUIRE(sp2.feature == sp.feature);
+        REQUIRE((sp2.normal - sp.normal).norm() < 1e-7 / std::max(std::abs(sp.distance), 1e-4) * 20.0);
+      }
+      CHECK(face_contacts > 50);
+    }
+  }
+}
+
+TEST_CASE("ThreadSolid query emits every local closest point once", "[geometry][thread]") {
+  Rng rng;
+  for (double beta : kBetas) {
+    for (int hand : {1, -1}) {
+      const ThreadSpec spec = reference_spec(beta, hand);
+      const ThreadSolid thread(spec);
+      const double c = spec.pitch / (2.0 * kPi);
+      INFO("beta " << beta << " hand " << hand);
+      SECTION("a point midway between two turns touches the front face below and the back face above") {
+        for (double lam : {7.0, 12.5, 20.0, 28.0}) {
+          const double th = spec.start_angle + hand * lam;
+          const double gap = 2.0 * kPi * c - c * spec.thickness_angle;  // axial free gap at that angle
+          const Vec3 p = rng.cyl(0.0225, th, spec.z_start + c * lam + 0.5 * gap);
+          std::vector<SurfacePoint> got;
+          thread.query(p, 0.5 * gap + 0.002, [&](const SurfacePoint& s) { got.push_back(s); });
+          REQUIRE(got.size() == 2);
+          REQUIRE(std::set<int>{got[0].feature, got[1].feature} == std::set<int>{0, 1});
+          for (const SurfacePoint& s : got) {
+            REQUIRE(s.distance > 0.0);
+            REQUIRE(s.distance < 0.5 * gap + 1e-12);  // no farther than the axial half gap
+            REQUIRE((s.normal.z() > 0.0) == (s.feature == 0));
+          }
+        }
+      }
+      SECTION("emitted points are local minima on their faces, distinct features, and include the global one") {
+        std::vector<Vec3> pts = thread_test_points(spec, rng, 3);
+        for (int i = 0; i < 100; ++i)
+          pts.push_back(rng.cyl(rng.uni(kRoot, kR), rng.uni(-kPi, kPi), rng.uni(0.0, kZ1 + 0.01)));
+        const double reach = 0.006;
+        for (const Vec3& p : pts) {
+          const SurfacePoint g = thread.closest(p);
+          std::vector<SurfacePoint> got;
+          thread.query(p, reach, [&](const SurfacePoint& s) { got.push_back(s); });
+          INFO("p " << p.transpose() << " closest " << g.distance << " f" << g.feature);
+          std::set<int> features;
+          double best = 1e300;
+          for (const SurfacePoint& s : got) {
+            INFO("emitted " << s.distance << " f" << s.feature << " at " << s.point.transpose());
+            REQUIRE(s.distance < reach);
+            REQUIRE(features.insert(s.feature).second);
+            REQUIRE(std::abs((s.point - p).norm() - std::abs(s.distance)) < 1e-12);
+            Patch face;
+            double u = 0, v = 0;
+            REQUIRE(face_params(spec, s.feature, s.point, face, u, v));
+            REQUIRE(is_local_min(face, p, u, v));
+            best = std::min(best, s.distance);
+          }
+          if (g.distance < 0.0) REQUIRE(got.size() == 1);
+          if (g.distance < reach) REQUIRE(std::abs(best - g.distance) < 1e-12);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("ThreadSolid thread_angle_from_end on the front face", "[geometry][thread]") {
+  for (int hand : {1, -1}) {
+    for (double beta : {0.0, 90.0}) {
+      const ThreadSpec spec = reference_spec(beta, hand, -1.1);
+      const ThreadSolid thread(spec);
+      const double c = spec.pitch / (2.0 * kPi);
+      const double L = (spec.z_end - spec.z_start) / c;
+      REQUIRE(std::abs(thread.front_angle_length() - L) < 1e-12);
+      for (double back : {0.0, 0.3, kPi / 3.0 + 1e-3, 2.0, 6.0, 13.7, L - 0.01}) {
+        for (double rho : {kRoot, 0.021, kR}) {
+          // Front face point at angle `back` behind the end: lam = L - back (definition in thread_solid.hpp).
+          const double lam = L - back;
+          const double th = spec.start_angle + hand * lam;
+          const Vec3 p(rho * std::cos(th), rho * std::sin(th), spec.z_start + c * lam);
+          REQUIRE(std::abs(thread.thread_angle_from_end(p) - back) < 1e-12);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("ThreadSolid rejects bad specs", "[geometry][thread]") {
+  ThreadSpec s = reference_spec(45.0, 1);
+  s.hand = 0;
+  REQUIRE_THROWS_AS(ThreadSolid(s), std::invalid_argument);
+  s = reference_spec(45.0, 1);
+  s.thickness_angle = 2.0 * kPi;
+  REQUIRE_THROWS_AS(ThreadSolid(s), std::invalid_argument);
+  s = reference_spec(45.0, 1);
+  s.tip_radius = s.root_radius;
+  REQUIRE_THROWS_AS(ThreadSolid(s), std::invalid_argument);
+}
+
+TEST_CASE("ThreadSolid query cost", "[.][timing]") {
+  Rng rng;
+  for (double beta : {0.0, 90.0}) {
+    const ThreadSolid thread(reference_spec(beta, 1));
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 200000; ++i) {
+      // Free points in the annulus between the shaft and the casing, as ball centres would be.
+      Vec3 p = rng.cyl(rng.uni(kRoot + 0.0035, kR - 0.0035), rng.uni(-kPi, kPi), rng.uni(0.0, kZ1));
+      pts.push_back(p);
+    }
+    volatile double sink = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    for (const Vec3& p : pts) thread.query(p, 0.0035, [&](const SurfacePoint& s) { sink = sink + s.distance; });
+    auto t1 = std::chrono::steady_clock::now();
+    for (const Vec3& p : pts) sink = sink + thread.closest(p).distance;
+    auto t2 = std::chrono::steady_clock::now();
+    const double nq = std::chrono::duration<double, std::nano>(t1 - t0).count() / pts.size();
+    const double nc = std::chrono::duration<double, std::nano>(t2 - t1).count() / pts.size();
+    std::printf("ThreadSolid beta=%g deg: query %.0f ns/call, closest %.0f ns/call\n", beta, nq, nc);
+  }
+}
