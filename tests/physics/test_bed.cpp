@@ -71,9 +71,10 @@ TEST_CASE("settling bed of 1000 balls: the energy ledger closes within 1 % of it
                                    << " J, gravity work " << l.gravity_work << " J, slip " << l.slip
                                    << " J, damping " << l.damping << " J, residual " << l.residual() << " J, scale "
                                    << l.scale << " J; pairs " << sim.neighbours().pair_count());
-  CHECK(l.gravity_work > 0.0);  // it did settle
-  CHECK(l.damping > 0.0);
-  CHECK(l.slip >= 0.0);
+  // the 1e-5 m initial overlaps store 2.7e-4 J: the bed first springs apart (gravity work < 0) and the
+  // damping and friction take most of it within these 0.02 s
+  CHECK(l.damping + l.slip > 0.5 * l.initial_mechanical);
+  CHECK(l.slip > 0.0);
   CHECK(worst < 0.01);
 }
 
