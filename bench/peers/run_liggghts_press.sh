@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# Peer comparison: LIGGGHTS on the press scene with 2 mm balls (docs/peers.md).
+#
+# usage: bench/peers/run_liggghts_press.sh [NSTEPS] [REPEAT]
+#   NSTEPS  timed steps with the worm turning (default 2000)
+#   REPEAT  runs per rank count (default 1); every run does the whole pipeline
+#           (insert, grow, settle, warm-up, timed)
+# environment:
+#   RANKS="1 2"        MPI rank counts
+#   LIGGGHTS=liggghts  executable;  MPIRUN=mpirun;  PYTHON=python3
+#   WORKDIR=DIR        meshes and run outputs (default: build-peers/liggghts_press in the repo,
+#                      ignored by git); each run's screen output is kept there
+#   NBALLS=50000 GROW=2000 SETTLE=5000 WARMUP=200 DT=1e-5 SKIN=0.0005   scene/phase settings
+#   RES_DEG=3          angular resolution of the STL meshes (degrees)
+#
+# Prints one JSON line per run
+#   {"code":"liggghts","case":"press_2mm","ranks":N,"atoms":A,"steps":S,"seconds":T,
+#    "particle_steps_per_s":A*S/T, ...phase figures...}
+# from the "Loop time of T on P procs for S steps with A atoms" line of the timed run, then one
+# summary line per N (median/min/max).  Progress goes to stderr.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+nsteps="${1:-2000}"
+repeat="${2:-1}"
+ranks="${RANKS:-1 2}"
+liggghts="${LIGGGHTS:-liggghts}"
+mpirun="${MPIRUN:-mpirun}"
+python="${PYTHON:-python3}"
+work="${WORKDIR:-$root/build-peers/liggghts_press}"
+nballs="${NBALLS:-50000}"
+grow="${GROW:-2000}"
+settle="${SETTLE:-5000}"
+warmup="${WARMUP:-200}"
+dt="${DT:-1e-5}"
+skin="${SKIN:-0.0005}"
+res_deg="${RES_DEG:-3}"
+
+die() { echo "run_liggghts_press.sh: $*" >&2; exit 1; }
+
+command -v "$liggghts" >/dev/null 2>&1 ||
+  die "LIGGGHTS executable '$liggghts' not found (Debian: apt-get install -y liggghts openmpi-bin; or set LIGGGHTS=)"
+command -v "$mpirun" >/dev/null 2>&1 ||
+  die "'$mpirun' not found (Debian: apt-get install -y openmpi-bin; or set MPIRUN=)"
+command -v "$python" >/dev/null 2>&1 || die "'$python' not found (needed to write the STL meshes)"
+for v in "$nsteps" "$repeat" "$nballs" "$grow" "$settle" "$warmup"; do
+  [[ "$v" =~ ^[0-9]+$ ]] || die "step counts and REPEAT must be non-negative integers, got '$v'"
+done
+[[ "$repeat" -ge 1 && "$nsteps" -ge 1 && "$grow" -ge 1 ]] || die "NSTEPS, REPEAT and GROW must be >= 1"
+
+mkdir -p "$work/meshes"
+work="$(cd "$work" && pwd)"
+version="$(cd "$work" && { echo | "$liggghts" -h 2>/dev/null || true; } | sed -n 's/^LIGGGHTS (Version \(.*\), compiled.*/\1/p' | head -1)"
+echo "# liggghts: $(command -v "$liggghts") ($version); mpirun: $("$mpirun" --version 2>/dev/null | head -1)" >&2
+echo "# nsteps $nsteps; repeat $repeat; ranks: $ranks; balls $nballs; grow $grow; settle $settle; warmup $warmup; dt $dt; host: $(hostname), $(nproc) cores" >&2
+
+"$python" "$here/make_press_stl.py" --out "$work/meshes" --res-deg "$res_deg" > "$work/meshes/make_press_stl.log" ||
+  die "make_press_stl.py failed"
+echo "# meshes: $work/meshes ($(sed -n 's/.*"triangles": \({[^}]*}\).*/\1/p' "$work/meshes/make_press_stl.log"))" >&2
+
+results="$work/results.jsonl"
+: > "$results"
+for n in $ranks; do
+  for ((i = 1; i <= repeat; i++)); do
+    out="$work/liggghts_press_np${n}_run${i}.txt"
+    echo "# np $n run $i ... (output: $out)" >&2
+    if ! (cd "$work" && "$mpirun" --allow-run-as-root --oversubscribe -np "$n" \
+            "$liggghts" -in "$here/liggghts_press.in" -log none \
+            -var meshdir "$work/meshes" -var nballs "$nballs" -var grow "$grow" -var settle "$settle" \
+            -var warmup "$warmup" -var nsteps "$nsteps" -var dt "$dt" -var skin "$skin" \
+            > "$out" 2>&1); then
+      grep -a 'ERROR' "$out" >&2 || tail -20 "$out" >&2
+      die "LIGGGHTS failed (np $n run $i), see $out"
+    fi
+    grep -aq '^PRESS: done' "$out" || die "run did not finish (np $n run $i), see $out"
+    # Loop time of T on P procs for S steps with A atoms, one per phase
+    awk -v n="$n" -v want="$n" '
+      /^PRESS: phase / { ph = $3 }
+      /^PRESS: inserted / { ins = $3 }
+      /^PRESS: before timed:/ { vz0 = $5; z0 = $7 }
+      /^PRESS: after timed:/ { vz1 = $5; z1 = $7; vmax = $11 }
+      /^Loop time of / { T[ph] = $4; P[ph] = $6; S[ph] = $9; A[ph] = $12 }
+      END {
+        if (!("timed" in T)) { print "no timed Loop time line" > "/dev/stderr"; exit 1 }
+        if (P["timed"] != want) { print "ran on " P["timed"] " procs, asked for " want > "/dev/stderr"; exit 1 }
+        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"ranks\":%d,\"atoms\":%d,\"steps\":%d,\"seconds\":%.6g,\"particle_steps_per_s\":%.6g,",
+               n, A["timed"], S["timed"], T["timed"], A["timed"] * S["timed"] / T["timed"]
+        printf "\"inserted\":%d,\"insert_seconds\":%.6g,\"grow_steps\":%d,\"grow_seconds\":%.6g,\"settle_steps\":%d,\"settle_seconds\":%.6g,",
+               ins, T["insert"], S["grow"], T["grow"], S["settle"], T["settle"]
+        printf "\"warmup_steps\":%d,\"warmup_seconds\":%.6g,\"vz_mean_before\":%.4g,\"vz_mean_after\":%.4g,\"z_mean_before\":%.8g,\"z_mean_after\":%.8g,\"vmax_after\":%.4g}\n",
+               S["warmup"], T["warmup"], vz0, vz1, z0, z1, vmax
+      }' "$out" | tee -a "$results"
+  done
+done
+
+for n in $ranks; do
+  grep "\"ranks\":$n," "$results" |
+    sed 's/.*"atoms":\([0-9]*\),"steps":\([0-9]*\),"seconds":\([^,]*\),.*/\1 \2 \3/' |
+    sort -g -k3 |
+    awk -v n="$n" '{ a = $1; s = $2; t[NR] = $3 }
+      END {
+        if (NR == 0) exit 1
+        med = (NR % 2) ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2
+        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"ranks\":%d,\"summary\":true,\"runs\":%d,\"atoms\":%d,\"steps\":%d,", n, NR, a, s
+        printf "\"seconds_median\":%.6g,\"seconds_min\":%.6g,\"seconds_max\":%.6g,", med, t[1], t[NR]
+        printf "\"particle_steps_per_s_median\":%.6g,\"particle_steps_per_s_min\":%.6g,\"particle_steps_per_s_max\":%.6g}\n",
+               a * s / med, a * s / t[NR], a * s / t[1] }'
+done
