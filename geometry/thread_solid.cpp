@@ -48,15 +48,19 @@ ThreadLocal ThreadSolid::local(const Vec3& p) const noexcept {
   return L;
 }
 
-bool ThreadSolid::contains(const ThreadLocal& L) const noexcept {
+bool ThreadSolid::in_band(const ThreadLocal& L) const noexcept {
   const double beta = spec.thickness_angle;
-  if (beta == 0.0 || L.r < spec.root_radius || L.r > spec.tip_radius) return false;
+  if (beta == 0.0) return false;
   if (L.zeta < c * t_start) return false;
   if (!spec.end_face && L.zeta > 0.0) return false;
   // Smallest front-face parameter at or above the point's height on the point's angle.
   const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) / kTwoPi);
   if (w - L.tau > beta) return false;
   return !spec.end_face || w <= 0.0;
+}
+
+bool ThreadSolid::contains(const ThreadLocal& L) const noexcept {
+  return L.r >= spec.root_radius && L.r <= spec.tip_radius && in_band(L);
 }
 
 helicoid::WellProfile ThreadSolid::profile(const ThreadLocal& L) const noexcept {
@@ -149,6 +153,15 @@ FaceHit ThreadSolid::front_below(const ThreadLocal& L, const helicoid::WellProfi
   return hit;
 }
 
+FaceHit ThreadSolid::front_above(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                 double limit2) const noexcept {
+  const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) / kTwoPi - 1e-12);
+  const double lo = std::max(std::max(L.tau, w - kPi), t_start);
+  const double hi = std::min(w + kPi, 0.0);
+  return face_min(wp, L, 0, 0.0, lo, hi, lo == t_start ? FaceHit::kBottomClip : FaceHit::kNone,
+                  hi == 0.0 ? upper_clip() : FaceHit::kNone, limit2);
+}
+
 FaceHit ThreadSolid::back_above(const ThreadLocal& L, const helicoid::WellProfile& wp,
                                 double limit2) const noexcept {
   const double beta = spec.thickness_angle;
@@ -159,6 +172,35 @@ FaceHit ThreadSolid::back_above(const ThreadLocal& L, const helicoid::WellProfil
   const double hi = std::min(w + kPi, b);
   return face_min(wp, L, 1, beta, lo, hi, lo == a ? FaceHit::kBottomClip : FaceHit::kNone,
                   hi == b ? upper_clip() : FaceHit::kNone, limit2);
+}
+
+FaceHit ThreadSolid::back_below(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                double limit2) const noexcept {
+  const double beta = spec.thickness_angle;
+  const double tb = L.tau + beta;
+  const double w = L.phi + kTwoPi * std::floor((tb - L.phi) / kTwoPi + 1e-12);
+  const double a = back_lower(), b = back_upper();
+  const double lo = std::max(w - kPi, a);
+  const double hi = std::min(std::min(tb, w + kPi), b);
+  FaceHit hit = face_min(wp, L, 1, beta, lo, hi, lo == a ? FaceHit::kBottomClip : FaceHit::kNone,
+                         hi == b ? upper_clip() : FaceHit::kNone, limit2);
+  if (tb >= b && hi < b) {
+    // As in front_below: the face's upper end edge lies in the next well, below the point's height.
+    const FaceHit end = face_min(wp, L, 1, beta, b, b, upper_clip(), upper_clip(), std::min(limit2, hit.d2));
+    if (end.valid()) hit = end;
+  }
+  return hit;
+}
+
+void ThreadSolid::face_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2,
+                                  FaceHit& front, FaceHit& back) const noexcept {
+  if (in_band(L)) {
+    front = front_above(L, wp, limit2);
+    back = back_below(L, wp, limit2);
+  } else {
+    front = front_below(L, wp, limit2);
+    back = back_above(L, wp, limit2);
+  }
 }
 
 FaceHit ThreadSolid::end_hit(const ThreadLocal& L) const noexcept {
@@ -202,8 +244,8 @@ FaceHit ThreadSolid::nearest(const ThreadLocal& L, const helicoid::WellProfile& 
 
 int ThreadSolid::free_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2,
                                  FaceHit* out) const noexcept {
-  const FaceHit front = front_below(L, wp, limit2);
-  const FaceHit back = back_above(L, wp, limit2);
+  FaceHit front, back;
+  face_candidates(L, wp, limit2, front, back);
   const bool front_end = front.valid() && front.clip == FaceHit::kEnd;
   const bool back_end = back.valid() && back.clip == FaceHit::kEnd;
   int n = 0;
@@ -227,7 +269,7 @@ int ThreadSolid::free_candidates(const ThreadLocal& L, const helicoid::WellProfi
   if (back.valid() && !back_end) out[n++] = back;
   if (spec.end_face) {
     const FaceHit end = end_hit(L);
-    const bool ok = (end.end_edge == 0 && L.y >= 0.0) || (end.end_edge == 1 && front_end) ||
+    const bool ok = (end.end_edge == 0 && end_visible(L)) || (end.end_edge == 1 && front_end) ||
                     (end.end_edge == -1 && back_end);
     if (ok && end.d2 < limit2) out[n++] = end;
   }

@@ -116,10 +116,27 @@ struct ThreadSolid {
   helicoid::WellProfile profile(const ThreadLocal& L) const noexcept;
   FaceHit front_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;
   FaceHit back_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;
-  /// Front face of the turn below a free point (candidates at or beyond sqrt(limit2) m are dropped).
+  /// Whether the point lies in the thread's helical band: between a back and a front face turn at its
+  /// own angle (within the clips), whatever its radius.  contains() = in_band() and radius in range.
+  bool in_band(const ThreadLocal& L) const noexcept;
+  /// Front face of the turn below the point (candidates at or beyond sqrt(limit2) m are dropped).
   FaceHit front_below(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
-  /// Back face of the turn above a free point.
+  /// Front face of the turn above the point (for points in the band).
+  FaceHit front_above(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
+  /// Back face of the turn above the point.
   FaceHit back_above(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
+  /// Back face of the turn below the point (for points in the band).
+  FaceHit back_below(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
+  /// The front and back candidates a free point sees: outside the band the front face below and the
+  /// back face above; in the band (radius outside the thread: shaft or beyond the tip) the front face
+  /// above and the back face below, reached around the root or tip edge.
+  void face_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2, FaceHit& front,
+                       FaceHit& back) const noexcept;
+  /// Whether a free point sees the end face's closest point (not a shared-edge point): from the end
+  /// face's free side, or around the root or tip edge.
+  bool end_visible(const ThreadLocal& L) const noexcept {
+    return L.y >= 0.0 || L.r < spec.root_radius || L.r > spec.tip_radius;
+  }
   FaceHit end_hit(const ThreadLocal& L) const noexcept;
   /// Global closest of the section's faces (beta = 0: side relabelled), unsigned.
   FaceHit nearest(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;

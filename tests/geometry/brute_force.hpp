@@ -25,6 +25,7 @@ struct BruteHit {
   Vec3 q = Vec3::Zero();
   int feature = -1;
   double u = 0, v = 0;
+  int patch = -1;         // index of the patch holding q
   double second = 1e300;  // unsigned distance of the best other local minimum (> 1e-6 m away)
 };
 
@@ -171,6 +172,7 @@ inline BruteHit brute_closest(const std::vector<Patch>& patches, const Vec3& p) 
     m.feature = P.feature;
     m.u = u;
     m.v = v;
+    m.patch = c.patch;
     mins.push_back(m);
   }
   for (const BruteHit& m : mins) {
@@ -180,6 +182,24 @@ inline BruteHit brute_closest(const std::vector<Patch>& patches, const Vec3& p) 
     if ((m.q - hit.q).norm() > 1e-6) hit.second = std::min(hit.second, m.d);
   }
   return hit;
+}
+
+// True when no move of size eps (u) or eps * v_scale (v) in parameter space, clamped to the patch,
+// brings the patch closer to p than X(u, v): (u, v) is a local minimiser of the distance on the patch.
+inline bool is_local_min(const Patch& face, const Vec3& p, double u, double v, double v_scale) {
+  const double f0 = (face.X(u, v) - p).squaredNorm();
+  const double lu = std::min(face.u0, face.u1), hu = std::max(face.u0, face.u1);
+  const double lv = std::min(face.v0, face.v1), hv = std::max(face.v0, face.v1);
+  for (double e : {1e-6, 1e-8}) {
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        const double a = std::clamp(u + i * e, lu, hu);
+        const double b = std::clamp(v + j * e * v_scale, lv, hv);
+        if ((face.X(a, b) - p).squaredNorm() < f0 - 1e-18) return false;
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace pressdem::test

@@ -43,21 +43,6 @@ bool face_params(const ThreadSpec& s, int feature, const Vec3& q, Patch& face, d
   return (face.X(std::clamp(u, face.u0, face.u1), std::clamp(v, face.v0, face.v1)) - q).norm() < tol;
 }
 
-// True when no move of size eps in parameter space (clamped to the face) brings the face closer to p.
-bool is_local_min(const Patch& face, const Vec3& p, double u, double v) {
-  const double f0 = (face.X(u, v) - p).squaredNorm();
-  for (double e : {1e-6, 1e-8}) {
-    for (int i = -1; i <= 1; ++i) {
-      for (int j = -1; j <= 1; ++j) {
-        const double a = std::clamp(u + i * e, face.u0, face.u1);
-        const double b = std::clamp(v + j * e / 0.03, std::min(face.v0, face.v1), std::max(face.v0, face.v1));
-        if ((face.X(a, b) - p).squaredNorm() < f0 - 1e-18) return false;
-      }
-    }
-  }
-  return true;
-}
-
 }  // namespace
 
 TEST_CASE("ThreadSolid closest point and signed distance match brute force", "[geometry][thread]") {
@@ -173,7 +158,7 @@ TEST_CASE("ThreadSolid query emits every local closest point once", "[geometry][
             Patch face;
             double u = 0, v = 0;
             REQUIRE(face_params(spec, s.feature, s.point, face, u, v));
-            REQUIRE(is_local_min(face, p, u, v));
+            REQUIRE(is_local_min(face, p, u, v, (s.feature == 2 && spec.thickness_angle > 0.0) ? 1.0 : 1.0 / 0.03));
             best = std::min(best, s.distance);
           }
           if (g.distance < 0.0) REQUIRE(got.size() == 1);
