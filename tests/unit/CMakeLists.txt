@@ -15,3 +15,5 @@ pressdem_add_test(unit_scene_errors
 ## The CLI half of the test runs the real pressdem binary.
 add_dependencies(unit_scene_errors pressdem)
 target_compile_definitions(unit_scene_errors PRIVATE PRESSDEM_BINARY="$<TARGET_FILE:pressdem>")
+## Two OpenMP threads on a shared machine: let idle threads sleep instead of spinning.
+set_tests_properties(unit_neighbour_list PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
