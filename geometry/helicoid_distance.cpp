@@ -23,8 +23,34 @@ WellProfile::WellProfile(double r, double r_root, double r_tip, double c) noexce
   merged_ = a1_ >= uc_;
 }
 
-void WellProfile::eval(double u, double s, Eval& e) const noexcept {
-  const double su = std::sin(u), cu = std::cos(u);
+void WellProfile::eval(double u, double s, Eval& e) const noexcept { eval_sc(u, std::sin(u), std::cos(u), s, e); }
+
+void WellProfile::candidate_sc(double s, double u, double su, double cu, int end, Minimum& best) const noexcept {
+  const double w = r_ * cu;
+  const double du = u - s;
+  double rho, d2;
+  bool clamped;
+  if (w >= r_root_ && w <= r_tip_) {
+    rho = w;
+    clamped = false;
+    d2 = r2_ * su * su + c2_ * du * du;
+  } else {
+    rho = w < r_root_ ? r_root_ : r_tip_;
+    clamped = true;
+    const double dx = r_ - rho * cu, dy = rho * su;
+    d2 = dx * dx + dy * dy + c2_ * du * du;
+  }
+  if (!(d2 < best.d2)) return;
+  best.u = u;
+  best.sin_u = su;
+  best.cos_u = cu;
+  best.rho = rho;
+  best.rho_clamped = clamped;
+  best.d2 = d2;
+  best.end = end;
+}
+
+void WellProfile::eval_sc(double u, double su, double cu, double s, Eval& e) const noexcept {
   const double w = r_ * cu;
   const double du = u - s;
   double h, hpp, rho;
@@ -98,6 +124,7 @@ bool WellProfile::in_concave_zone(double u) const noexcept {
 }
 
 void WellProfile::point_candidate(double s, double u, int end, Minimum& best) const noexcept {
+  if (c2_ * (u - s) * (u - s) >= best.d2) return;
   double rho;
   const double d2 = distance2(u, s, rho);
   if (d2 < best.d2) fill(u, s, best, end);
@@ -109,52 +136,79 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
   // Lower bound: h is even and nondecreasing in |u|; the quadratic is bounded by its distance to s.
   const double unear = (lo0 <= 0.0 && hi0 >= 0.0) ? 0.0 : (hi0 < 0.0 ? hi0 : lo0);
   const double gap = s < lo0 ? lo0 - s : (s > hi0 ? s - hi0 : 0.0);
-  const double bound = (unear == 0.0 ? profile_h(0.0) : profile_h(unear)) + c2_ * gap * gap;
-  if (bound >= best.d2) return;
+  double h_near;
+  if (unear == 0.0) {
+    const double dx = r_ - std::clamp(r_, r_root_, r_tip_);
+    h_near = dx * dx;
+  } else if (std::abs(unear) == uc_) {
+    h_near = r2_ - r_root_ * r_root_;  // r cos(uc) = r_root, unclamped: r^2 sin^2
+  } else {
+    h_near = profile_h(unear);
+  }
+  if (h_near + c2_ * gap * gap >= best.d2) return;
   const int end_lo = lo0 == ul ? -1 : 0, end_hi = hi0 == uh ? 1 : 0;
   if (lo0 == hi0) {
     point_candidate(s, lo0, end_lo, best);
     return;
   }
-  // D is convex here: D' increases, so the signs of D' at the ends locate the minimum.
-  const double f_lo = derivative(lo0, s);
-  if (f_lo >= 0.0) {
-    point_candidate(s, lo0, end_lo, best);
-    return;
-  }
-  const double f_hi = derivative(hi0, s);
-  if (f_hi <= 0.0) {
-    point_candidate(s, hi0, end_hi, best);
-    return;
-  }
+  // D is convex here, D' increases: Newton safeguarded by a bracket [lo, hi] whose end signs are
+  // learnt lazily (an end is evaluated only when Newton wants to leave through it).
   double lo = lo0, hi = hi0;
-  // Start: the root of the linearised derivative near u = 0, else the secant (regula falsi) point.
+  bool lo_known = false, hi_known = false;
   double u;
   if (lo0 <= 0.0 && hi0 >= 0.0) {
+    // Root of the derivative linearised at u = 0.
     const double rho0 = std::clamp(r_, r_root_, r_tip_);
     u = c2_ * s / (r_ * rho0 + c2_);
   } else {
-    u = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+    u = std::clamp(s, lo0, hi0);
   }
   if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
   Eval e{};
+  double su = 0.0, cu = 1.0, u_eval = u;
   for (int it = 0; it < kMaxIterations; ++it) {
-    eval(u, s, e);
+    su = std::sin(u);
+    cu = std::cos(u);
+    u_eval = u;
+    eval_sc(u, su, cu, s, e);
     if (e.d1 < 0.0) {
       lo = u;
+      lo_known = true;
     } else if (e.d1 > 0.0) {
       hi = u;
+      hi_known = true;
     } else {
       break;
     }
-    double next = e.d2 > 0.0 ? u - e.d1 / e.d2 : 0.5 * (lo + hi);
+    double next = e.d2 > 0.0 ? u - e.d1 / e.d2 : (e.d1 < 0.0 ? hi : lo);
+    if (next >= hi && !hi_known) {
+      if (derivative(hi0, s) <= 0.0) {
+        point_candidate(s, hi0, end_hi, best);
+        return;
+      }
+      hi_known = true;
+    } else if (next <= lo && !lo_known) {
+      if (derivative(lo0, s) >= 0.0) {
+        point_candidate(s, lo0, end_lo, best);
+        return;
+      }
+      lo_known = true;
+    }
     const bool newton = next > lo && next < hi;
     if (!newton) next = 0.5 * (lo + hi);
-    const double step = std::abs(next - u);
+    const double step = next - u;
     u = next;
-    if ((newton && step < 1e-10) || hi - lo < 1e-15) break;
+    if ((newton && std::abs(step) < 1e-8) || hi - lo < 1e-15) break;
   }
-  point_candidate(s, u, 0, best);
+  // Final point: the sine and cosine of the last evaluation turned by the last step (a Newton step
+  // below 1e-8 rad: the rotation is exact to O(step^3)); recomputed after any longer move.
+  const double step = u - u_eval;
+  if (std::abs(step) < 1e-8) {
+    const double cs = 1.0 - 0.5 * step * step;
+    candidate_sc(s, u, su * cs + cu * step, cu * cs - su * step, 0, best);
+  } else {
+    candidate_sc(s, u, std::sin(u), std::cos(u), 0, best);
+  }
 }
 
 void WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {

@@ -47,6 +47,8 @@ class WellProfile {
     double d, d1, d2;
   };
   void eval(double u, double s, Eval& e) const noexcept;
+  void eval_sc(double u, double su, double cu, double s, Eval& e) const noexcept;
+  void candidate_sc(double s, double u, double su, double cu, int end, Minimum& best) const noexcept;
   double derivative(double u, double s) const noexcept;
   double profile_h(double u) const noexcept;
   void fill(double u, double s, Minimum& m, int end) const noexcept;

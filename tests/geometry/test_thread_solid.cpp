@@ -2,16 +2,24 @@
 // (DESIGN.md 7): R = 30 mm, r_root = 15 mm, P = 50 mm, z in [0, 0.3], beta in {0, 22.5, 45, 90, 112.5} deg.
 #include <catch2/catch.hpp>
 
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <set>
 
+#include "geometry/rigid_motion.hpp"
 #include "thread_fixtures.hpp"
 
 using namespace pressdem;
 using namespace pressdem::test;
 
 namespace {
+
+// CPU time of this thread (ns): robust against other jobs sharing the cores.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * ts.tv_sec + ts.tv_nsec;
+}
 
 const double kBetas[] = {0.0, 22.5, 45.0, 90.0, 112.5};
 
@@ -213,13 +221,40 @@ TEST_CASE("ThreadSolid query cost", "[.][timing]") {
       pts.push_back(p);
     }
     volatile double sink = 0;
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = cpu_now();
     for (const Vec3& p : pts) thread.query(p, 0.0035, [&](const SurfacePoint& s) { sink = sink + s.distance; });
-    auto t1 = std::chrono::steady_clock::now();
+    auto t1 = cpu_now();
     for (const Vec3& p : pts) sink = sink + thread.closest(p).distance;
-    auto t2 = std::chrono::steady_clock::now();
-    const double nq = std::chrono::duration<double, std::nano>(t1 - t0).count() / pts.size();
-    const double nc = std::chrono::duration<double, std::nano>(t2 - t1).count() / pts.size();
+    auto t2 = cpu_now();
+    const double nq = (t1 - t0) / pts.size();
+    const double nc = (t2 - t1) / pts.size();
     std::printf("ThreadSolid beta=%g deg: query %.0f ns/call, closest %.0f ns/call\n", beta, nq, nc);
+  }
+}
+
+TEST_CASE("Conveying direction: hand +1 pushes material toward +z for a negative angular velocity",
+          "[geometry][thread]") {
+  // Convention stated in thread_solid.hpp; RigidMotion turns the body by `angle` about +z.
+  for (int hand : {1, -1}) {
+    const ThreadSpec spec = reference_spec(45.0, hand);
+    const ThreadSolid thread(spec);
+    const double c = spec.pitch / (2.0 * kPi);
+    const double lam = 15.0, th = spec.start_angle + hand * lam;
+    const Vec3 world = Rng().cyl(0.0225, th, spec.z_start + c * lam + 0.004);  // 4 mm above the front face
+    auto front_distance = [&](double angle) {
+      RigidMotion m;
+      m.angle = angle;
+      double d = 1e300;
+      thread.query(m.to_body(world), 0.01, [&](const SurfacePoint& s) {
+        if (s.feature == 0) d = s.distance;
+      });
+      return d;
+    };
+    const double d0 = front_distance(0.0);
+    // Tangent-plane estimate: 4 mm axial offset times the cosine of the helix angle atan(c / rho).
+    REQUIRE(d0 == Approx(0.004 / std::sqrt(1.0 + c * c / (0.0225 * 0.0225))).epsilon(1e-3));
+    // The face approaches a point above it (pushes it toward +z) when the worm turns by -hand * 0.01.
+    REQUIRE(front_distance(-hand * 0.01) < d0 - 1e-5);
+    REQUIRE(front_distance(hand * 0.01) > d0 + 1e-5);
   }
 }

@@ -3,7 +3,7 @@
 // angles (join steps), a given (discontinuous) start angle, and zero thickness.
 #include <catch2/catch.hpp>
 
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <set>
 
@@ -15,6 +15,13 @@ using namespace pressdem;
 using namespace pressdem::test;
 
 namespace {
+
+// CPU time of this thread (ns): robust against other jobs sharing the cores.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * ts.tv_sec + ts.tv_nsec;
+}
 
 struct Case {
   const char* name;
@@ -273,12 +280,12 @@ TEST_CASE("Worm query cost", "[.][timing]") {
   for (int i = 0; i < 200000; ++i)
     pts.push_back(rng.cyl(rng.uni(kRoot + 0.0035, kR - 0.0035), rng.uni(-kPi, kPi), rng.uni(0.0, kZ1)));
   volatile double sink = 0;
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = cpu_now();
   for (const Vec3& p : pts) worm.query(p, 0.0035, [&](const SurfacePoint& s) { sink = sink + s.distance; });
-  auto t1 = std::chrono::steady_clock::now();
+  auto t1 = cpu_now();
   for (const Vec3& p : pts) sink = sink + worm.closest(p).distance;
-  auto t2 = std::chrono::steady_clock::now();
+  auto t2 = cpu_now();
   std::printf("Worm (3 sections): query %.0f ns/call, closest %.0f ns/call\n",
-              std::chrono::duration<double, std::nano>(t1 - t0).count() / pts.size(),
-              std::chrono::duration<double, std::nano>(t2 - t1).count() / pts.size());
+              (t1 - t0) / pts.size(),
+              (t2 - t1) / pts.size());
 }
