@@ -1,78 +1,67 @@
-/// pressdem command line: `pressdem run SCENE.yaml`, `pressdem check SCENE.yaml`.
+/// pressdem command line: run, check, sweep and plot a scene. Thin: parsing arguments only.
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <numbers>
 #include <string>
-#include <vector>
 
 #include <omp.h>
 
-#include "io/progress.hpp"
+#include "io/run_driver.hpp"
 #include "io/scene.hpp"
+#include "io/sweep.hpp"
 #include "io/yaml_map.hpp"
-#include "physics/simulation.hpp"
+
+#ifndef PRESSDEM_SOURCE_DIR
+#define PRESSDEM_SOURCE_DIR "."
+#endif
 
 namespace {
 
-constexpr int kExitUsage = 2;
+constexpr int kExitInvalid = 2;
 
 void usage() {
   std::fprintf(stderr,
-               "usage: pressdem run SCENE.yaml [--quiet]\n"
-               "       pressdem check SCENE.yaml\n"
-               "Threads: OMP_NUM_THREADS (default: all cores).\n");
-}
-
-void print_ledger(const pressdem::EnergyLedger& l) {
-  std::printf("energy ledger (J):\n");
-  std::printf("  kinetic translation   %14.6e\n", l.kinetic_translation);
-  std::printf("  kinetic rotation      %14.6e\n", l.kinetic_rotation);
-  std::printf("  spring (stored)       %14.6e\n", l.spring);
-  std::printf("  gravity work          %14.6e\n", l.gravity_work);
-  std::printf("  wall work             %14.6e\n", l.wall_work);
-  std::printf("  slip dissipation      %14.6e\n", l.slip);
-  std::printf("  damping dissipation   %14.6e\n", l.damping);
-  std::printf("  residual              %14.6e  (%.3g of the energy scale %.4g J)\n", l.residual(),
-              l.relative_residual(), l.scale);
+               "usage: pressdem run SCENE.yaml [--quiet] [--restart CHECKPOINT] [--case K] [--output FOLDER]\n"
+               "       pressdem check SCENE.yaml [--case K]\n"
+               "       pressdem sweep SCENE.yaml\n"
+               "       pressdem plot RESULTS_FOLDER\n"
+               "Threads: OMP_NUM_THREADS (default: all cores). Exit status: 0 done, 2 invalid scene or usage,\n"
+               "3 stopped by a stability guard, 1 other failure, 128+N stopped by signal N (checkpoint written).\n");
 }
 
 void print_derived(const pressdem::Scene& s) {
-  double mass = 0.0;
-  for (double m : s.particles.mass) mass += m;
+  double mass = 0.0, min_mass = 1e300;
+  for (double m : s.particles.mass) {
+    mass += m;
+    min_mass = std::min(min_mass, m);
+  }
+  const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
+  // Store, wall histories, neighbour entries (about 7 per ball) with their per-entry force buffers.
+  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 7 * (4 + 24 + 24 + 24 + 8 + 4);
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
-  std::printf("  particles        %zu\n", s.particles.size());
-  std::printf("  total mass       %.6g kg\n", mass);
-  std::printf("  walls            %zu\n", s.walls.size());
-  std::printf("  dt_crit          %.6g s\n", s.dt_critical);
-  std::printf("  dt               %.6g s (%.3g dt_crit)\n", s.config.dt, s.config.dt / s.dt_critical);
-  std::printf("  steps            %llu (%.6g s)\n", static_cast<unsigned long long>(s.steps),
+  std::printf("  particles          %zu\n", s.particles.size());
+  std::printf("  total mass         %.6g kg\n", mass);
+  std::printf("  walls              %zu\n", s.walls.size());
+  std::printf("  dt_crit            %.6g s\n", s.dt_critical);
+  std::printf("  dt                 %.6g s (%.3g dt_crit)\n", s.config.dt, s.config.dt / s.dt_critical);
+  std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
+  std::printf("  steps to run       %llu (%.6g s simulated)\n", static_cast<unsigned long long>(s.steps),
               static_cast<double>(s.steps) * s.config.dt);
+  std::printf("  estimated memory   %.1f MiB (%.0f bytes per ball)\n",
+              bytes_per_ball * static_cast<double>(s.particles.size()) / (1 << 20), bytes_per_ball);
+  for (const std::string& line : s.fill_reports) std::printf("  fill               %s\n", line.c_str());
 }
 
-int run(const pressdem::Scene& scene, bool quiet) {
-  using namespace pressdem;
-  Simulation sim(scene.config, scene.particles, scene.walls);
-  print_derived(scene);
-  std::printf("  threads          %d\n", omp_get_max_threads());
-  Progress progress(scene.steps, scene.config.dt, quiet);
-  try {
-    sim.initialise();
-    for (std::uint64_t s = 0; s < scene.steps; ++s) {
-      sim.step();
-      progress.update(sim.step_count(), "");
-    }
-  } catch (const GuardTripped& e) {
-    progress.finish();
-    std::fprintf(stderr, "pressdem: stopped by a stability guard: %s\n", e.what());
-    return 3;
-  }
-  progress.finish();
-  const double seconds = progress.elapsed_seconds();
-  std::printf("finished %llu steps in %.3f s: %.4g particle-steps/s on %d threads\n",
-              static_cast<unsigned long long>(sim.step_count()), seconds,
-              seconds > 0 ? static_cast<double>(sim.step_count()) * static_cast<double>(sim.particles().size()) / seconds : 0.0,
-              omp_get_max_threads());
-  print_ledger(sim.ledger());
-  return 0;
+std::string self_executable(const char* argv0) {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n > 0) return std::string(buf, static_cast<std::size_t>(n));
+  return argv0;
 }
 
 }  // namespace
@@ -80,31 +69,58 @@ int run(const pressdem::Scene& scene, bool quiet) {
 int main(int argc, char** argv) {
   if (argc < 3) {
     usage();
-    return kExitUsage;
+    return kExitInvalid;
   }
   const std::string command = argv[1];
   const std::string path = argv[2];
-  bool quiet = false;
+  pressdem::RunOptions options;
+  int case_index = -1;
   for (int k = 3; k < argc; ++k) {
-    if (std::strcmp(argv[k], "--quiet") == 0) quiet = true;
+    const std::string a = argv[k];
+    if (a == "--quiet") options.quiet = true;
+    else if (a == "--restart" && k + 1 < argc) options.restart = argv[++k];
+    else if (a == "--output" && k + 1 < argc) options.output = argv[++k];
+    else if (a == "--case" && k + 1 < argc) case_index = std::atoi(argv[++k]);
     else {
-      std::fprintf(stderr, "pressdem: unknown option '%s'\n", argv[k]);
+      std::fprintf(stderr, "pressdem: unknown or incomplete option '%s'\n", a.c_str());
       usage();
-      return kExitUsage;
+      return kExitInvalid;
     }
   }
   try {
-    const pressdem::Scene scene = pressdem::read_scene(path);
+    if (command == "plot") {
+      const bool sweep = std::filesystem::exists(path + "/summary.csv");
+      const std::string cmd = "/usr/bin/python3 '" + std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py' " +
+                              (sweep ? "--sweep " : "") + "'" + path + "'";
+      return std::system(cmd.c_str()) == 0 ? 0 : 1;
+    }
+    if (command == "sweep") return pressdem::run_sweep(path, {self_executable(argv[0]), true});
+    if (command != "run" && command != "check") {
+      std::fprintf(stderr, "pressdem: unknown command '%s'\n", command.c_str());
+      usage();
+      return kExitInvalid;
+    }
+    pressdem::Scene scene = pressdem::read_scene(path);
+    if (case_index >= 0) {
+      scene = pressdem::parse_scene(pressdem::sweep_case_text(scene.text, path, case_index), path);
+    } else if (scene.has_sweep && command == "run") {
+      std::fprintf(stderr, "pressdem: %s declares a sweep: run all cases with 'pressdem sweep %s', or one with --case K\n",
+                   path.c_str(), path.c_str());
+      return kExitInvalid;
+    }
     if (command == "check") {
       print_derived(scene);
       return 0;
     }
-    if (command == "run") return run(scene, quiet);
-    std::fprintf(stderr, "pressdem: unknown command '%s'\n", command.c_str());
-    usage();
-    return kExitUsage;
+    print_derived(scene);
+    std::printf("  threads            %d\n", omp_get_max_threads());
+    std::fflush(stdout);
+    return pressdem::run_scene(scene, options);
   } catch (const pressdem::SceneError& e) {
     std::fprintf(stderr, "pressdem: invalid scene: %s\n", e.what());
-    return kExitUsage;
+    return kExitInvalid;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pressdem: %s\n", e.what());
+    return 1;
   }
 }

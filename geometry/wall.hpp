@@ -3,12 +3,17 @@
 #include <string>
 #include <variant>
 
+#include "geometry/annular_disc.hpp"
+#include "geometry/casing.hpp"
 #include "geometry/plane.hpp"
 #include "geometry/rigid_motion.hpp"
+#include "geometry/shaft.hpp"
+#include "geometry/worm.hpp"
 
 namespace pressdem {
 
-using WallShape = std::variant<Plane>;
+/// The closed set of wall kinds; a scene pays only for the kinds it holds (dispatch per wall).
+using WallShape = std::variant<Plane, Casing, Shaft, AnnularDisc, Worm>;
 
 struct Wall {
   std::string name;

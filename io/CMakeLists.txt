@@ -1,8 +1,20 @@
 add_library(pressdem_io STATIC
   checkpoint.cpp
   progress.cpp
+  run_driver.cpp
+  run_summary.cpp
+  scene_measurements.cpp
+  scene_particles.cpp
   scene_reader.cpp
+  scene_walls.cpp
+  sweep.cpp
   yaml_map.cpp
+  results_file.cpp
+  xdmf.cpp
 )
 target_include_directories(pressdem_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pressdem_io PUBLIC pressdem_physics yaml-cpp)
+target_link_libraries(pressdem_io PUBLIC ${HDF5_C_LIBRARIES})
+target_include_directories(pressdem_io PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(pressdem_io PRIVATE PRESSDEM_VERSION="${PROJECT_VERSION}"
+  PRESSDEM_GIT_COMMIT="${PRESSDEM_GIT_COMMIT}" PRESSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -6,13 +6,30 @@
 
 #include "core/particle_store.hpp"
 #include "geometry/wall.hpp"
+#include "physics/press_measurements.hpp"
+#include "physics/servo_controller.hpp"
 #include "physics/simulation_config.hpp"
 
 namespace pressdem {
 
 struct OutputSettings {
-  std::string directory;            ///< results folder; default results/<scene name>
-  std::uint64_t progress_every = 0; ///< steps between progress lines; 0 = automatic
+  std::string directory;               ///< results folder; default results/<scene name>
+  std::uint64_t record_every = 100;    ///< steps between time-series rows
+  std::uint64_t snapshot_every = 0;    ///< steps between particle snapshots; 0 = none
+  std::uint64_t checkpoint_every = 0;  ///< steps between checkpoints; 0 = only at the end and on signals
+  bool plots = true;                   ///< draw the PNG figures at the end of the run
+};
+
+/// Helicoid sector measurement: which wall is the worm and how many of its last turns count.
+struct HelicoidSectors {
+  int worm_wall = -1;
+  int turns = 2;
+};
+
+/// Interval (s) over which the summary averages the cover pressures (the paper: 4 to 8 s).
+struct SummaryInterval {
+  double from = 0.0;
+  double to = 1e300;
 };
 
 struct Scene {
@@ -25,6 +42,13 @@ struct Scene {
   std::vector<Wall> walls;
   std::uint64_t steps = 0;          ///< steps to run
   OutputSettings output;
+  std::vector<ServoSettings> servos;
+  bool measure = false;             ///< the scene has a measurements block
+  MeasurementSettings measurements; ///< sector_of is set up by the run (it needs the live worm pose)
+  HelicoidSectors sectors;
+  SummaryInterval summary;
+  std::vector<std::string> fill_reports;  ///< one line per fill block: count and solid fraction
+  bool has_sweep = false;           ///< the file declares a sweep (see io/sweep.hpp)
 };
 
 /// Reads and validates a scene file. Throws SceneError naming file, line, key, value and expectation.

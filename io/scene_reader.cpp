@@ -3,17 +3,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "io/scene.hpp"
-#include "io/yaml_map.hpp"
+#include "io/scene_sections.hpp"
 #include "physics/simulation.hpp"
 
 namespace pressdem {
 
 namespace {
-
-struct Material {
-  double density = 0.0;
-};
 
 void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
   mat.density = m.number("density", std::nullopt, Range::positive());
@@ -44,69 +39,6 @@ void read_damping(YamlMap m, SimulationConfig& c) {
   m.finish();
 }
 
-void read_particles(YamlMap& top, const Material& mat, ParticleStore& store) {
-  const YAML::Node list = top.node("particles");
-  if (!list.IsDefined() || list.IsNull()) return;
-  if (!list.IsSequence())
-    YamlMap::fail_at(top.file(), list, "particles", describe_node(list),
-                     "a list of particle blocks (each with 'lattice' or 'ball')");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    const std::string prefix = "particles[" + std::to_string(k) + "]";
-    YamlMap item(list[k], prefix, top.file());
-    if (item.has("lattice")) {
-      YamlMap l = item.map("lattice");
-      const Vec3 origin = l.vec3("origin");
-      const std::vector<double> counts = l.numbers("counts", std::nullopt, Range::positive());
-      if (counts.size() != 3 || std::floor(counts[0]) != counts[0] || std::floor(counts[1]) != counts[1] ||
-          std::floor(counts[2]) != counts[2])
-        l.fail("counts", describe_node(list[k]["lattice"]["counts"]), "a list of 3 positive integers [nx, ny, nz]");
-      const double spacing = l.number("spacing", std::nullopt, Range::positive());
-      const double radius = l.number("radius", std::nullopt, Range::positive());
-      const Vec3 velocity = l.vec3("velocity", Vec3::Zero());
-      l.finish();
-      for (int iz = 0; iz < counts[2]; ++iz)
-        for (int iy = 0; iy < counts[1]; ++iy)
-          for (int ix = 0; ix < counts[0]; ++ix)
-            store.add(origin + spacing * Vec3(ix, iy, iz), velocity, radius, mat.density);
-    } else if (item.has("ball")) {
-      YamlMap b = item.map("ball");
-      const Vec3 x = b.vec3("position");
-      const double radius = b.number("radius", std::nullopt, Range::positive());
-      const Vec3 v = b.vec3("velocity", Vec3::Zero());
-      const Vec3 w = b.vec3("omega", Vec3::Zero());
-      b.finish();
-      store.add(x, v, radius, mat.density, w);
-    } else {
-      item.fail("lattice", describe_node(list[k]), "a block with 'lattice' or 'ball'");
-    }
-    item.finish();
-  }
-}
-
-void read_walls(YamlMap& top, std::vector<Wall>& walls) {
-  const YAML::Node list = top.node("walls");
-  if (!list.IsDefined() || list.IsNull()) return;
-  if (!list.IsSequence())
-    YamlMap::fail_at(top.file(), list, "walls", describe_node(list), "a list of walls");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    YamlMap w(list[k], "walls[" + std::to_string(k) + "]", top.file());
-    Wall wall;
-    wall.name = w.text("name", "wall" + std::to_string(k));
-    const std::string type = w.choice("type", {"plane"});
-    if (type == "plane") {
-      Plane plane;
-      plane.origin = w.vec3("point");
-      const Vec3 normal = w.vec3("normal");
-      if (normal.norm() == 0.0) w.fail("normal", "[0, 0, 0]", "a non-zero normal vector");
-      plane.normal = normal.normalized();
-      wall.shape = plane;
-    }
-    wall.motion.velocity = w.vec3("velocity", Vec3::Zero());
-    w.finish();
-    walls.push_back(std::move(wall));
-  }
-}
-
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file) {
@@ -134,8 +66,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   read_material(top.map("material"), scene.config, mat);
   read_damping(top.map("damping"), scene.config);
   scene.config.gravity = top.vec3("gravity", Vec3(0.0, -9.81, 0.0));
-  read_particles(top, mat, scene.particles);
-  read_walls(top, scene.walls);
+  read_walls(top, scene);
 
   YamlMap nb = top.map("neighbours");
   scene.config.skin = nb.number("skin", 0.0, Range::non_negative());
@@ -149,6 +80,9 @@ Scene parse_scene(const std::string& text, const std::string& file) {
                                                                                       : GuardAction::warn;
   g.finish();
 
+  read_particles(top, mat, scene);
+  if (scene.particles.size() == 0)
+    throw SceneError(file + ": particles: found no particles, expected at least one ball, lattice block or fill");
   scene.dt_critical = scene_critical_dt(scene.config, scene.particles, scene.walls.size());
   YamlMap t = top.map("time");
   if (!top.has("time")) top.fail("time", "nothing (the key is required)", "a map with duration or steps");
@@ -182,13 +116,19 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   }
   t.finish();
 
+  if (top.has("measurements")) read_measurements(top.map("measurements"), scene);
+  for (ServoSettings& servo : scene.servos) servo.stiffness = scene.config.wall_contact.kn;
+
   YamlMap out = top.map("output");
   scene.output.directory = out.text("directory", "results/" + scene.name);
-  scene.output.progress_every = static_cast<std::uint64_t>(out.integer("progress_every", 0, Range::non_negative()));
+  scene.output.record_every = static_cast<std::uint64_t>(out.integer("record_every", 100, Range::non_negative()));
+  scene.output.snapshot_every = static_cast<std::uint64_t>(out.integer("snapshot_every", 0, Range::non_negative()));
+  scene.output.checkpoint_every = static_cast<std::uint64_t>(out.integer("checkpoint_every", 0, Range::non_negative()));
+  scene.output.plots = out.boolean("plots", true);
   out.finish();
+  scene.has_sweep = top.has("sweep");
+  top.node("sweep");
   top.finish();
-  if (scene.particles.size() == 0)
-    throw SceneError(file + ": particles: found no particles, expected at least one ball or lattice block");
   return scene;
 }
 

@@ -90,7 +90,7 @@ YAML::Node YamlMap::value(const std::string& key) {
 YAML::Node YamlMap::node(const std::string& key) { return value(key); }
 
 namespace {
-bool parse_double(const std::string& text, double& out) {
+bool parse_plain(const std::string& text, double& out) {
   try {
     std::size_t used = 0;
     out = std::stod(text, &used);
@@ -98,6 +98,24 @@ bool parse_double(const std::string& text, double& out) {
   } catch (const std::exception&) {
     return false;
   }
+}
+
+/// A number, or a multiple of pi written as pi, 2*pi, pi/2, 3*pi/4, -pi/2.
+bool parse_double(const std::string& text, double& out) {
+  if (parse_plain(text, out)) return true;
+  const std::size_t at = text.find("pi");
+  if (at == std::string::npos) return false;
+  double factor = 1.0, divisor = 1.0;
+  std::string head = text.substr(0, at), tail = text.substr(at + 2);
+  if (head == "-") factor = -1.0;
+  else if (!head.empty()) {
+    if (head.back() != '*' || !parse_plain(head.substr(0, head.size() - 1), factor)) return false;
+  }
+  if (!tail.empty()) {
+    if (tail.front() != '/' || !parse_plain(tail.substr(1), divisor) || divisor == 0.0) return false;
+  }
+  out = factor * 3.14159265358979323846 / divisor;
+  return true;
 }
 }  // namespace
 

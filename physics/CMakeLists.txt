@@ -1,5 +1,6 @@
 add_library(pressdem_physics STATIC
   fill.cpp
+  helicoid_sectors.cpp
   press_measurements.cpp
   servo_controller.cpp
   simulation.cpp

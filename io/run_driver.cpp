@@ -1,0 +1,246 @@
+#include "io/run_driver.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "io/checkpoint.hpp"
+#include "io/progress.hpp"
+#include "io/results_file.hpp"
+#include "io/run_summary.hpp"
+#include "io/xdmf.hpp"
+#include "physics/helicoid_sectors.hpp"
+
+#ifndef PRESSDEM_VERSION
+#define PRESSDEM_VERSION "0.0.0"
+#endif
+#ifndef PRESSDEM_GIT_COMMIT
+#define PRESSDEM_GIT_COMMIT "unknown"
+#endif
+
+namespace pressdem {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void remember_signal(int s) { g_signal = s; }
+
+/// Several servo covers driven in one controller slot of the simulation.
+class ServoGroup : public WallController {
+ public:
+  std::vector<ServoController> servos;
+  void update(std::vector<Wall>& walls, const std::vector<WallLoad>& loads, double dt) override {
+    for (ServoController& s : servos) s.update(walls, loads, dt);
+  }
+};
+
+std::string now_iso8601() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+void record_row(ResultsFile& out, const Scene& scene, const Simulation& sim, const ServoGroup& servos) {
+  const auto& loads = sim.wall_loads();
+  out.append_series("time", sim.time(), "s");
+  out.append_series("step", static_cast<double>(sim.step_count()), "1");
+  for (std::size_t c = 0; c < scene.measurements.cover_walls.size(); ++c) {
+    const int w = scene.measurements.cover_walls[c];
+    out.append_series("cover_pressure_" + sim.walls()[w].name, loads[w].normal_force / scene.measurements.cover_areas[c],
+                      "Pa");
+  }
+  if (!servos.servos.empty()) {
+    const ServoController& s = servos.servos.front();
+    out.append_series("servo_position", sim.walls()[s.settings().wall].motion.offset.z(), "m");
+    out.append_series("servo_velocity", s.state().velocity, "m/s");
+    out.append_series("servo_pressure", s.state().pressure, "Pa");
+  }
+  double torque = 0.0, power = 0.0;
+  for (int w : scene.measurements.shaft_walls) {
+    torque += loads[w].torque.z();
+    power += loads[w].power;
+  }
+  out.append_series("shaft_torque", torque, "N m");
+  out.append_series("shaft_power", power, "W");
+  const EnergyLedger& l = sim.ledger();
+  out.append_series("kinetic_translation", l.kinetic_translation, "J");
+  out.append_series("kinetic_rotation", l.kinetic_rotation, "J");
+  out.append_series("spring", l.spring, "J");
+  out.append_series("gravity_work", l.gravity_work, "J");
+  out.append_series("wall_work", l.wall_work, "J");
+  out.append_series("slip", l.slip, "J");
+  out.append_series("damping", l.damping, "J");
+  out.append_series("residual", l.residual(), "J");
+  out.end_row();
+}
+
+void write_window(ResultsFile& out, const WindowResult& w) {
+  out.append_window(static_cast<std::int64_t>(w.step_begin), static_cast<std::int64_t>(w.step_end), w.time_begin,
+                    w.time_end);
+  if (!w.cover_pressure.empty()) out.append_row("/cover_pressure", w.cover_pressure, "Pa");
+  if (!w.casing_pressure.empty()) out.append_row("/casing_pressure", w.casing_pressure, "Pa");
+  if (!w.heat_rate.empty()) out.append_row("/heat_rate", w.heat_rate, "W");
+  if (!w.sector_pressure.empty()) {
+    out.append_row("/helicoid/pressure", w.sector_pressure, "Pa");
+    out.append_row("/helicoid/heat_flux", w.sector_heat_flux, "W/m^2");
+  }
+  const double energy[] = {w.shaft_torque, w.shaft_power, w.slip_energy, w.heat_energy, w.ledger.residual()};
+  out.append_row("/window_energy", energy, "N m | W | J | J | J");
+}
+
+}  // namespace
+
+std::string checkpoint_path(const std::string& folder) { return folder + "/checkpoint.bin"; }
+
+int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary_out) {
+  namespace fs = std::filesystem;
+  const std::string folder = options.output.empty() ? scene.output.directory : options.output;
+  fs::create_directories(folder);
+  {
+    std::ofstream copy(folder + "/scene.yaml");
+    copy << scene.text;
+  }
+
+  Simulation sim(scene.config, scene.particles, scene.walls);
+  ServoGroup servos;
+  for (const ServoSettings& s : scene.servos) servos.servos.emplace_back(s, sim.config().skin, scene.config.dt);
+  if (!servos.servos.empty()) sim.set_controller(&servos);
+
+  MeasurementSettings ms = scene.measurements;
+  if (scene.sectors.worm_wall >= 0) {
+    const int w = scene.sectors.worm_wall;
+    const int turns = scene.sectors.turns;
+    ms.helicoid_wall = w;
+    ms.sector_area = helicoid_sector_areas(sim.walls()[w], turns);
+    ms.sector_of = [&sim, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
+  }
+  PressMeasurements measurements(ms);
+  if (scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);
+
+  const std::string h5_path = folder + "/results.h5";
+  const std::string xdmf_path = folder + "/particles.xdmf";
+  const std::uint64_t hash = text_hash(scene.text);
+  std::unique_ptr<ResultsFile> out;
+  if (!options.restart.empty()) {
+    const RunState state = read_checkpoint(options.restart);
+    if (state.scene_hash != hash)
+      throw std::runtime_error(options.restart + ": the checkpoint was written by a different scene text than " +
+                               scene.file + " (restart needs the scene the run started from)");
+    if (state.servos.size() != servos.servos.size())
+      throw std::runtime_error(options.restart + ": checkpoint servo count does not match the scene");
+    sim.restore_state(state.simulation);
+    for (std::size_t k = 0; k < servos.servos.size(); ++k) servos.servos[k].restore(state.servos[k]);
+    measurements.restore(state.window, state.windows);
+    out = std::make_unique<ResultsFile>(ResultsFile::open_append(h5_path));
+  } else {
+    sim.initialise();
+    measurements.start(sim);
+    out = std::make_unique<ResultsFile>(ResultsFile::create(
+        h5_path, RunInfo{PRESSDEM_VERSION, PRESSDEM_GIT_COMMIT, scene.text, omp_get_max_threads(), now_iso8601()}));
+    if (scene.measure) {
+      const std::vector<double> edges = ms.bins.edges();
+      out->write_array("/bin_edges", edges, "m");
+      if (!ms.sector_area.empty()) out->write_array("/helicoid/sector_area", ms.sector_area, "m^2");
+    }
+    record_row(*out, scene, sim, servos);
+    out->flush();
+  }
+
+  auto save = [&]() {
+    RunState state;
+    state.scene_hash = hash;
+    state.simulation = sim.save_state();
+    for (const ServoController& s : servos.servos) state.servos.push_back(s.state());
+    state.has_measurements = scene.measure;
+    state.window = measurements.accumulator();
+    state.windows = measurements.windows();
+    write_checkpoint(checkpoint_path(folder), state);
+  };
+
+  g_signal = 0;
+  auto old_int = std::signal(SIGINT, remember_signal);
+  auto old_term = std::signal(SIGTERM, remember_signal);
+  const std::uint64_t start_step = sim.step_count();
+  Progress progress(scene.steps, scene.config.dt, options.quiet);
+  int status = 0;
+  std::string guard_message;
+  const OutputSettings& o = scene.output;
+  while (sim.step_count() < scene.steps) {
+    try {
+      sim.step();
+    } catch (const GuardTripped& e) {
+      guard_message = e.what();
+      status = 3;
+      break;
+    }
+    const std::uint64_t step = sim.step_count();
+    if (scene.measure && measurements.after_step(sim)) {
+      write_window(*out, measurements.windows().back());
+      out->flush();
+    }
+    if (o.record_every && step % o.record_every == 0) record_row(*out, scene, sim, servos);
+    if (o.snapshot_every && step % o.snapshot_every == 0) {
+      out->write_snapshot(static_cast<std::int64_t>(step), sim.time(), sim.particles());
+      out->flush();
+      write_xdmf(xdmf_path, "results.h5", out->snapshots());
+    }
+    if (o.checkpoint_every && step % o.checkpoint_every == 0) save();
+    if (g_signal != 0) break;
+    if (!options.quiet) {
+      std::string figure;
+      if (!servos.servos.empty()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "servo %.0f Pa", servos.servos.front().state().pressure);
+        figure = buf;
+      } else if (!ms.cover_walls.empty()) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "cover %.0f Pa",
+                      sim.wall_loads()[ms.cover_walls.back()].normal_force / ms.cover_areas.back());
+        figure = buf;
+      }
+      progress.update(step, figure);
+    }
+  }
+  progress.finish();
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  const double seconds = progress.elapsed_seconds();
+
+  if (status == 0) save();
+  if (o.record_every && sim.step_count() % o.record_every != 0) record_row(*out, scene, sim, servos);
+  out->flush();
+  out->close();
+
+  RunSummary summary = summarise(scene, sim, measurements, servos.servos);
+  summary.steps = sim.step_count() - start_step;
+  summary.wall_seconds = seconds;
+  summary.threads = omp_get_max_threads();
+  summary.particle_steps_per_second =
+      seconds > 0 ? static_cast<double>(summary.steps) * static_cast<double>(sim.particles().size()) / seconds : 0.0;
+  summary.interrupted = g_signal != 0;
+  write_summary_files(folder, scene, sim, summary);
+  print_summary(stdout, scene, sim, summary);
+
+  if (status == 3) {
+    std::fprintf(stderr, "pressdem: stopped by a stability guard: %s\n", guard_message.c_str());
+    std::fprintf(stderr, "pressdem: results up to the stop are in %s\n", folder.c_str());
+  } else if (g_signal != 0) {
+    std::fprintf(stderr, "pressdem: interrupted at step %llu; checkpoint %s; continue with --restart\n",
+                 static_cast<unsigned long long>(sim.step_count()), checkpoint_path(folder).c_str());
+    status = 128 + g_signal;
+  } else if (o.plots) {
+    draw_plots(folder);
+  }
+  if (summary_out) *summary_out = summary;
+  return status;
+}
+
+}  // namespace pressdem

@@ -1,0 +1,38 @@
+#pragma once
+/// Runs a scene to its end: simulation, servo covers, measurements, results.h5 with XDMF,
+/// checkpoints (periodic and on SIGINT/SIGTERM), progress, and the end-of-run summary and plots.
+#include <string>
+
+#include "io/scene.hpp"
+
+namespace pressdem {
+
+struct RunOptions {
+  bool quiet = false;          ///< no progress lines
+  std::string restart;         ///< checkpoint to continue from ("" = fresh start)
+  std::string output;          ///< results folder overriding the scene's ("" = the scene's)
+};
+
+/// Key figures of a finished run (also written to summary.json in the results folder).
+struct RunSummary {
+  std::uint64_t steps = 0;
+  double wall_seconds = 0.0;
+  double particle_steps_per_second = 0.0;
+  int threads = 1;
+  std::vector<std::string> cover_names;
+  std::vector<double> cover_pressure_mean, cover_pressure_std;  ///< Pa over the summary interval
+  double servo_error = 0.0;            ///< max relative deviation of the servo's window means from target
+  double energy_residual = 0.0;        ///< |residual| / energy scale at the end
+  double shaft_power = 0.0;            ///< mean over windows (W)
+  double peak_casing_pressure_z = 0.0, peak_heat_z = 0.0;  ///< bin centres of the maxima (m)
+  int peak_sector_pressure = -1, peak_sector_heat = -1;
+  bool interrupted = false;            ///< stopped by a signal (a checkpoint was written)
+};
+
+/// Returns the process exit status: 0 done, 3 stopped by a stability guard, 130/143 on signals.
+int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary = nullptr);
+
+/// Path of the checkpoint a run keeps in its results folder.
+std::string checkpoint_path(const std::string& results_folder);
+
+}  // namespace pressdem

@@ -1,0 +1,149 @@
+#include "io/run_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+
+#ifndef PRESSDEM_SOURCE_DIR
+#define PRESSDEM_SOURCE_DIR "."
+#endif
+
+namespace pressdem {
+
+namespace {
+
+/// Windows whose end lies in the summary interval.
+std::vector<const WindowResult*> windows_in(const Scene& scene, const PressMeasurements& m) {
+  std::vector<const WindowResult*> out;
+  for (const WindowResult& w : m.windows())
+    if (w.time_end >= scene.summary.from - 1e-12 && w.time_end <= scene.summary.to + 1e-12) out.push_back(&w);
+  return out;
+}
+
+std::vector<double> mean_profile(const std::vector<const WindowResult*>& ws,
+                                 const std::vector<double> WindowResult::*field) {
+  std::vector<double> mean;
+  for (const WindowResult* w : ws) {
+    const std::vector<double>& v = w->*field;
+    if (mean.empty()) mean.assign(v.size(), 0.0);
+    for (std::size_t k = 0; k < v.size() && k < mean.size(); ++k) mean[k] += v[k] / static_cast<double>(ws.size());
+  }
+  return mean;
+}
+
+int argmax(const std::vector<double>& v) {
+  return v.empty() ? -1 : static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace
+
+RunSummary summarise(const Scene& scene, const Simulation& sim, const PressMeasurements& m,
+                     const std::vector<ServoController>& servos) {
+  RunSummary s;
+  s.energy_residual = sim.ledger().relative_residual();
+  const std::vector<const WindowResult*> ws = windows_in(scene, m);
+  for (std::size_t c = 0; c < scene.measurements.cover_walls.size(); ++c) {
+    s.cover_names.push_back(sim.walls()[scene.measurements.cover_walls[c]].name);
+    std::vector<double> values;
+    for (const WindowResult* w : ws) values.push_back(w->cover_pressure[c]);
+    const MeanSpread ms = mean_spread(values);
+    s.cover_pressure_mean.push_back(ms.mean);
+    s.cover_pressure_std.push_back(ms.spread);
+  }
+  for (const ServoController& servo : servos) {
+    const auto& covers = scene.measurements.cover_walls;
+    const auto it = std::find(covers.begin(), covers.end(), static_cast<int>(servo.settings().wall));
+    if (it == covers.end()) continue;
+    const std::size_t c = static_cast<std::size_t>(it - covers.begin());
+    for (const WindowResult* w : ws)
+      s.servo_error = std::max(s.servo_error, std::abs(w->cover_pressure[c] / servo.settings().target_pressure - 1.0));
+  }
+  std::vector<double> power;
+  for (const WindowResult* w : ws) power.push_back(w->shaft_power);
+  s.shaft_power = mean_spread(power).mean;
+  const std::vector<double> edges = scene.measurements.bins.edges();
+  const int pc = argmax(mean_profile(ws, &WindowResult::casing_pressure));
+  const int ph = argmax(mean_profile(ws, &WindowResult::heat_rate));
+  if (pc >= 0) s.peak_casing_pressure_z = 0.5 * (edges[pc] + edges[pc + 1]);
+  if (ph >= 0) s.peak_heat_z = 0.5 * (edges[ph] + edges[ph + 1]);
+  s.peak_sector_pressure = argmax(mean_profile(ws, &WindowResult::sector_pressure));
+  s.peak_sector_heat = argmax(mean_profile(ws, &WindowResult::sector_heat_flux));
+  return s;
+}
+
+void print_summary(std::FILE* f, const Scene& scene, const Simulation& sim, const RunSummary& s) {
+  const EnergyLedger& l = sim.ledger();
+  std::fprintf(f, "pressdem run summary: scene %s (%s)\n", scene.name.c_str(), scene.file.c_str());
+  std::fprintf(f, "  particles %zu, steps %llu of dt %.4g s (%.3g dt_crit), simulated %.4g s\n",
+               sim.particles().size(), static_cast<unsigned long long>(sim.step_count()), scene.config.dt,
+               scene.config.dt / sim.critical_dt(), sim.time());
+  std::fprintf(f, "  wall time %.2f s on %d threads: %.4g particle-steps/s\n", s.wall_seconds, s.threads,
+               s.particle_steps_per_second);
+  std::fprintf(f, "  worst overlap (last step) %.3g of the smaller radius\n", sim.max_overlap_fraction());
+  for (std::size_t c = 0; c < s.cover_names.size(); ++c)
+    std::fprintf(f, "  cover %-14s mean pressure %.5g Pa (std over windows %.3g Pa) for t in [%g, %g] s\n",
+                 s.cover_names[c].c_str(), s.cover_pressure_mean[c], s.cover_pressure_std[c], scene.summary.from,
+                 std::min(scene.summary.to, sim.time()));
+  if (!scene.servos.empty())
+    std::fprintf(f, "  servo error: largest window-mean deviation from target %.2f %%\n", 100.0 * s.servo_error);
+  if (scene.measure) {
+    std::fprintf(f, "  shaft power %.4g W (mean over windows)\n", s.shaft_power);
+    if (scene.measurements.casing_pressure)
+      std::fprintf(f, "  casing pressure peaks in the bin centred at z = %.1f mm\n", 1e3 * s.peak_casing_pressure_z);
+    if (scene.measurements.heat)
+      std::fprintf(f, "  heat rate peaks in the segment centred at z = %.1f mm\n", 1e3 * s.peak_heat_z);
+    if (s.peak_sector_pressure >= 0)
+      std::fprintf(f, "  helicoid: pressure peaks in sector %d, heat flux in sector %d (0 = next to the thread's end)\n",
+                   s.peak_sector_pressure, s.peak_sector_heat);
+  }
+  std::fprintf(f, "  energy (J): kinetic %.5g, spring %.5g, gravity work %.5g, wall work %.5g, slip %.5g, "
+               "damping %.5g\n", l.kinetic(), l.spring, l.gravity_work, l.wall_work, l.slip, l.damping);
+  std::fprintf(f, "  energy residual %.4g J = %.3g of the energy scale\n", l.residual(), s.energy_residual);
+  for (const std::string& line : scene.fill_reports) std::fprintf(f, "  fill: %s\n", line.c_str());
+}
+
+void write_summary_files(const std::string& folder, const Scene& scene, const Simulation& sim, const RunSummary& s) {
+  if (std::FILE* f = std::fopen((folder + "/summary.txt").c_str(), "w")) {
+    print_summary(f, scene, sim, s);
+    std::fclose(f);
+  }
+  std::ofstream j(folder + "/summary.json");
+  j.precision(10);
+  j << "{\n  \"scene\": \"" << scene.name << "\",\n  \"steps\": " << sim.step_count() << ",\n  \"time\": " << sim.time()
+    << ",\n  \"particles\": " << sim.particles().size() << ",\n  \"wall_seconds\": " << s.wall_seconds
+    << ",\n  \"threads\": " << s.threads << ",\n  \"particle_steps_per_second\": " << s.particle_steps_per_second
+    << ",\n  \"servo_error\": " << s.servo_error << ",\n  \"energy_residual\": " << s.energy_residual
+    << ",\n  \"shaft_power_W\": " << s.shaft_power << ",\n  \"peak_casing_pressure_z_m\": " << s.peak_casing_pressure_z
+    << ",\n  \"peak_heat_z_m\": " << s.peak_heat_z << ",\n  \"peak_sector_pressure\": " << s.peak_sector_pressure
+    << ",\n  \"peak_sector_heat\": " << s.peak_sector_heat << ",\n  \"covers\": {";
+  for (std::size_t c = 0; c < s.cover_names.size(); ++c)
+    j << (c ? ", " : "") << "\"" << s.cover_names[c] << "\": {\"mean_Pa\": " << s.cover_pressure_mean[c]
+      << ", \"std_Pa\": " << s.cover_pressure_std[c] << "}";
+  j << "}\n}\n";
+
+  std::ofstream row(folder + "/summary_row.csv");
+  row.precision(10);
+  row << "scene,steps,time_s,particles,wall_seconds,threads,particle_steps_per_second,servo_error,energy_residual,"
+         "shaft_power_W,peak_casing_pressure_z_m,peak_heat_z_m,peak_sector_pressure,peak_sector_heat,"
+         "mean_cover_pressure_Pa,std_cover_pressure_Pa";
+  for (const std::string& name : s.cover_names) row << ",mean_cover_pressure_" << name << "_Pa,std_cover_pressure_" << name << "_Pa";
+  row << "\n"
+      << scene.name << "," << sim.step_count() << "," << sim.time() << "," << sim.particles().size() << ","
+      << s.wall_seconds << "," << s.threads << "," << s.particle_steps_per_second << "," << s.servo_error << ","
+      << s.energy_residual << "," << s.shaft_power << "," << s.peak_casing_pressure_z << "," << s.peak_heat_z << ","
+      << s.peak_sector_pressure << "," << s.peak_sector_heat << ","
+      << (s.cover_pressure_mean.empty() ? 0.0 : s.cover_pressure_mean.back()) << ","
+      << (s.cover_pressure_std.empty() ? 0.0 : s.cover_pressure_std.back());
+  for (std::size_t c = 0; c < s.cover_names.size(); ++c) row << "," << s.cover_pressure_mean[c] << "," << s.cover_pressure_std[c];
+  row << "\n";
+}
+
+void draw_plots(const std::string& folder) {
+  const std::string cmd = "/usr/bin/python3 '" + std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py' '" + folder +
+                          "' > '" + folder + "/plots.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "pressdem: warning: plotting failed, see %s/plots.log\n", folder.c_str());
+}
+
+}  // namespace pressdem

@@ -1,0 +1,111 @@
+#include <cmath>
+#include <cstdio>
+
+#include "io/scene_sections.hpp"
+#include "physics/fill.hpp"
+
+namespace pressdem {
+
+namespace {
+
+AnnulusRegion read_region(YamlMap& m) {
+  AnnulusRegion r;
+  r.inner_radius = m.number("inner_radius", std::nullopt, Range::non_negative());
+  r.outer_radius = m.number("outer_radius", std::nullopt, Range::positive());
+  if (r.outer_radius <= r.inner_radius)
+    m.fail("outer_radius", describe_node(m.node("outer_radius")), "a radius (m) above inner_radius");
+  const std::vector<double> z = m.numbers("z_range");
+  if (z.size() != 2 || !(z[1] > z[0])) m.fail("z_range", describe_node(m.node("z_range")), "[z_min, z_max] (m), z_max > z_min");
+  r.z_min = z[0];
+  r.z_max = z[1];
+  return r;
+}
+
+std::string describe_fill(const char* kind, const FillReport& rep) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s: %zu balls, solid fraction %.3f of the free volume %.4g m^3", kind, rep.placed,
+                rep.solid_fraction, rep.free_volume);
+  return buf;
+}
+
+}  // namespace
+
+void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
+  ParticleStore& store = scene.particles;
+  const YAML::Node list = top.node("particles");
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence())
+    YamlMap::fail_at(top.file(), list, "particles", describe_node(list),
+                     "a list of particle blocks (each with lattice, ball, structured_fill or random_fill)");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string prefix = "particles[" + std::to_string(k) + "]";
+    YamlMap item(list[k], prefix, top.file());
+    if (item.has("lattice")) {
+      YamlMap l = item.map("lattice");
+      const Vec3 origin = l.vec3("origin");
+      const std::vector<double> counts = l.numbers("counts", std::nullopt, Range::positive());
+      if (counts.size() != 3 || std::floor(counts[0]) != counts[0] || std::floor(counts[1]) != counts[1] ||
+          std::floor(counts[2]) != counts[2])
+        l.fail("counts", describe_node(list[k]["lattice"]["counts"]), "a list of 3 positive integers [nx, ny, nz]");
+      const double spacing = l.number("spacing", std::nullopt, Range::positive());
+      const double radius = l.number("radius", std::nullopt, Range::positive());
+      const Vec3 velocity = l.vec3("velocity", Vec3::Zero());
+      l.finish();
+      for (int iz = 0; iz < counts[2]; ++iz)
+        for (int iy = 0; iy < counts[1]; ++iy)
+          for (int ix = 0; ix < counts[0]; ++ix)
+            store.add(origin + spacing * Vec3(ix, iy, iz), velocity, radius, mat.density);
+    } else if (item.has("ball")) {
+      YamlMap b = item.map("ball");
+      const Vec3 x = b.vec3("position");
+      const double radius = b.number("radius", std::nullopt, Range::positive());
+      const Vec3 v = b.vec3("velocity", Vec3::Zero());
+      const Vec3 w = b.vec3("omega", Vec3::Zero());
+      b.finish();
+      store.add(x, v, radius, mat.density, w);
+    } else if (item.has("structured_fill")) {
+      YamlMap f = item.map("structured_fill");
+      StructuredFill fill;
+      fill.region = read_region(f);
+      fill.radius = f.number("radius", std::nullopt, Range::positive());
+      fill.gap = f.number("gap", 0.0, Range::non_negative());
+      const std::vector<double> helix = f.numbers("helix_z_range", std::vector<double>{}, {});
+      if (!helix.empty()) {
+        if (helix.size() != 2 || !(helix[1] > helix[0]))
+          f.fail("helix_z_range", describe_node(f.node("helix_z_range")), "[z_min, z_max] (m) of the worm section");
+        fill.helix_z_min = helix[0];
+        fill.helix_z_max = helix[1];
+        fill.pitch = f.number("pitch", std::nullopt, Range::positive());
+      } else {
+        f.node("pitch");
+      }
+      fill.velocity = f.vec3("velocity", Vec3::Zero());
+      f.finish();
+      const FillReport rep = fill_structured(fill, scene.walls, mat.density, store);
+      if (rep.placed == 0) f.fail("z_range", "a region where no ball fits", "room for at least one ball clear of the walls");
+      scene.fill_reports.push_back(describe_fill("structured (circle/helix) fill", rep));
+    } else if (item.has("random_fill")) {
+      YamlMap f = item.map("random_fill");
+      RandomFill fill;
+      fill.region = read_region(f);
+      fill.radius = f.number("radius", std::nullopt, Range::positive());
+      if (f.has("count") == f.has("solid_fraction"))
+        f.fail("count", describe_node(f.node("count")), "exactly one of count or solid_fraction");
+      fill.count = static_cast<std::uint64_t>(f.integer("count", 0, Range::non_negative()));
+      fill.solid_fraction = f.number("solid_fraction", 0.0, {0.0, 0.74, false, false});
+      fill.seed = static_cast<std::uint64_t>(f.integer("seed", 1, Range::non_negative()));
+      fill.max_attempts = static_cast<std::uint64_t>(f.integer("max_attempts", 1000000, Range{1, 1e12}));
+      fill.velocity = f.vec3("velocity", Vec3::Zero());
+      f.finish();
+      const FillReport rep = fill_random(fill, scene.walls, mat.density, store);
+      scene.fill_reports.push_back(describe_fill("random fill", rep));
+      if (fill.count > 0 && rep.placed < fill.count)
+        scene.fill_reports.back() += " (fewer than the " + std::to_string(fill.count) + " asked for: no room found)";
+    } else {
+      item.fail("lattice", describe_node(list[k]), "a block with one of lattice, ball, structured_fill, random_fill");
+    }
+    item.finish();
+  }
+}
+
+}  // namespace pressdem

@@ -1,0 +1,138 @@
+#include <cmath>
+#include <numbers>
+
+#include "io/scene_sections.hpp"
+
+namespace pressdem {
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Wall read_plane(YamlMap& w) {
+  Wall wall;
+  Plane plane;
+  plane.origin = w.vec3("point");
+  const Vec3 normal = w.vec3("normal");
+  if (normal.norm() == 0.0) w.fail("normal", "[0, 0, 0]", "a non-zero normal vector");
+  plane.normal = normal.normalized();
+  wall.shape = plane;
+  wall.bound_radius = 0.0;
+  return wall;
+}
+
+Wall read_casing(YamlMap& w) {
+  Casing c;
+  c.radius = w.number("radius", std::nullopt, Range::positive());
+  c.z_min = w.number("z_min", std::nullopt);
+  c.z_max = w.number("z_max", std::nullopt);
+  if (!(c.z_max > c.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
+  Wall wall;
+  wall.shape = c;
+  wall.bound_radius = c.radius;
+  return wall;
+}
+
+Wall read_shaft(YamlMap& w) {
+  Shaft s;
+  s.radius = w.number("radius", std::nullopt, Range::positive());
+  s.z_min = w.number("z_min", std::nullopt);
+  s.z_max = w.number("z_max", std::nullopt);
+  if (!(s.z_max > s.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
+  Wall wall;
+  wall.shape = s;
+  wall.bound_radius = s.radius;
+  return wall;
+}
+
+Wall read_cover(YamlMap& w, std::size_t index, Scene& scene) {
+  AnnularDisc d;
+  d.z_c = w.number("z", std::nullopt);
+  d.r_in = w.number("inner_radius", 0.0, Range::non_negative());
+  d.r_out = w.number("outer_radius", std::nullopt, Range::positive());
+  if (d.r_out <= d.r_in)
+    w.fail("outer_radius", describe_node(w.node("outer_radius")), "a radius (m) above inner_radius");
+  const std::string facing = w.choice("facing", {"+z", "-z"});
+  d.facing = facing == "+z" ? 1 : -1;
+  Wall wall;
+  wall.shape = d;
+  wall.bound_radius = d.r_out;
+  if (w.has("servo")) {
+    YamlMap s = w.map("servo");
+    ServoSettings servo;
+    servo.wall = index;
+    servo.target_pressure = s.number("pressure", std::nullopt, Range::positive());
+    servo.area = std::numbers::pi * (d.r_out * d.r_out - d.r_in * d.r_in);
+    servo.direction = -d.facing;
+    servo.relaxation = s.number("relaxation", 0.2, {0.0, 1.0, true, false});
+    servo.integral_time = s.number("integral_time", 0.05, Range::non_negative());
+    servo.max_speed = s.number("max_speed", 0.0, Range::non_negative());
+    s.finish();
+    scene.servos.push_back(servo);
+  }
+  return wall;
+}
+
+Wall read_worm(YamlMap& w) {
+  WormSpec spec;
+  spec.z_start = w.number("z_start", 0.0);
+  spec.tip_radius = w.number("tip_radius", std::nullopt, Range::positive());
+  const int hand = w.choice("hand", {"right", "left"}, "left") == "right" ? 1 : -1;
+  spec.start_angle = w.number("start_angle", 0.0) * kDegree;
+  const double root = w.number("root_radius", std::nullopt, Range::positive());
+  const YAML::Node sections = w.node("sections");
+  if (!sections.IsSequence() || sections.size() == 0)
+    w.fail("sections", describe_node(sections), "a non-empty list of worm sections {length, pitch, thickness_angle}");
+  for (std::size_t k = 0; k < sections.size(); ++k) {
+    YamlMap s(sections[k], w.path("sections[" + std::to_string(k) + "]"), w.file());
+    WormSection section;
+    section.length = s.number("length", std::nullopt, Range::positive());
+    section.pitch = s.number("pitch", std::nullopt, Range::positive());
+    section.thickness_angle = s.number("thickness_angle", std::nullopt, {0.0, 360.0, false, true}) * kDegree;
+    section.root_radius = s.number("root_radius", root, Range::positive());
+    section.hand = hand;
+    if (section.root_radius >= spec.tip_radius)
+      s.fail("root_radius", describe_node(sections[k]["root_radius"]), "a radius (m) below the worm's tip_radius");
+    s.finish();
+    spec.sections.push_back(section);
+  }
+  Wall wall;
+  try {
+    wall.shape = Worm(spec);
+  } catch (const std::invalid_argument& e) {
+    w.fail("sections", describe_node(sections), std::string("a consistent worm: ") + e.what());
+  }
+  wall.bound_radius = spec.tip_radius;
+  return wall;
+}
+
+}  // namespace
+
+void read_walls(YamlMap& top, Scene& scene) {
+  const YAML::Node list = top.node("walls");
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!list.IsSequence()) YamlMap::fail_at(top.file(), list, "walls", describe_node(list), "a list of walls");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    YamlMap w(list[k], "walls[" + std::to_string(k) + "]", top.file());
+    const std::string name = w.text("name", "wall" + std::to_string(k));
+    for (const Wall& other : scene.walls)
+      if (other.name == name) w.fail("name", "'" + name + "'", "a name no other wall has");
+    const std::string type = w.choice("type", {"plane", "casing", "shaft", "cover", "worm"});
+    Wall wall = type == "plane"    ? read_plane(w)
+                : type == "casing" ? read_casing(w)
+                : type == "shaft"  ? read_shaft(w)
+                : type == "cover"  ? read_cover(w, k, scene)
+                                   : read_worm(w);
+    wall.name = name;
+    wall.motion.velocity = w.vec3("velocity", Vec3::Zero());
+    wall.motion.angular_velocity = w.number("angular_velocity", 0.0);
+    if (type == "plane" && wall.motion.angular_velocity != 0.0)
+      w.fail("angular_velocity", describe_node(w.node("angular_velocity")), "0 for a plane (planes do not spin)");
+    w.finish();
+    scene.walls.push_back(std::move(wall));
+  }
+  if (scene.walls.size() > 32)
+    YamlMap::fail_at(top.file(), list, "walls", std::to_string(scene.walls.size()) + " walls", "at most 32 walls");
+}
+
+}  // namespace pressdem

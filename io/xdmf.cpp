@@ -1,0 +1,96 @@
+#include "io/xdmf.hpp"
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace pressdem {
+namespace {
+
+/// Shortest text that reads back as the same double.
+std::string exact(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+/// One HDF DataItem: dims "N 3" or "N", number type, bytes per value, dataset path.
+void data_item(std::ostream& o, const std::string& dims, const char* type, int precision,
+               const std::string& h5, const std::string& dataset) {
+  o << "          <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << type << "\" Precision=\""
+    << precision << "\" Format=\"HDF\">" << h5 << ':' << dataset << "</DataItem>\n";
+}
+
+void attribute(std::ostream& o, const char* name, const char* kind, const std::string& dims,
+               const char* type, int precision, const std::string& h5, const std::string& dataset) {
+  o << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">\n";
+  data_item(o, dims, type, precision, h5, dataset);
+  o << "        </Attribute>\n";
+}
+
+std::string document(const std::string& h5_file_name, const std::vector<SnapshotInfo>& snapshots) {
+  const std::string h5 = escaped(h5_file_name);
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\" ?>\n"
+    << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+    << "<Xdmf Version=\"2.0\">\n"
+    << "  <Domain>\n"
+    << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const SnapshotInfo& s : snapshots) {
+    const std::string g = escaped(s.group);
+    const std::string n = std::to_string(s.particles);
+    o << "      <Grid Name=\"" << g << "\" GridType=\"Uniform\">\n"
+      << "        <Time Value=\"" << exact(s.time) << "\" />\n"
+      << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+    data_item(o, n, "UInt", 4, h5, g + "/id");  // the vertex list: Xdmf3ReaderS makes no cells without one
+    o << "        </Topology>\n"
+      << "        <Geometry GeometryType=\"XYZ\">\n";
+    data_item(o, n + " 3", "Float", 8, h5, g + "/position");
+    o << "        </Geometry>\n";
+    attribute(o, "velocity", "Vector", n + " 3", "Float", 8, h5, g + "/velocity");
+    attribute(o, "omega", "Vector", n + " 3", "Float", 8, h5, g + "/omega");
+    attribute(o, "radius", "Scalar", n, "Float", 8, h5, g + "/radius");
+    attribute(o, "id", "Scalar", n, "UInt", 4, h5, g + "/id");
+    o << "      </Grid>\n";
+  }
+  o << "    </Grid>\n"
+    << "  </Domain>\n"
+    << "</Xdmf>\n";
+  return o.str();
+}
+
+}  // namespace
+
+void write_xdmf(const std::string& xdmf_path, const std::string& h5_file_name,
+                const std::vector<SnapshotInfo>& snapshots) {
+  const std::string tmp = xdmf_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("XDMF file '" + tmp + "': cannot open for writing");
+    out << document(h5_file_name, snapshots);
+    out.close();
+    if (!out) throw std::runtime_error("XDMF file '" + tmp + "': write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, xdmf_path, ec);
+  if (ec) throw std::runtime_error("XDMF file '" + xdmf_path + "': cannot rename '" + tmp + "' over it: " + ec.message());
+}
+
+}  // namespace pressdem
