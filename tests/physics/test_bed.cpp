@@ -103,3 +103,23 @@ TEST_CASE("1 and 2 threads give the same bed trajectory", "[physics][bed][thread
   CHECK(l1.residual() == l2.residual());
   CHECK(l1.slip == l2.slip);
 }
+
+TEST_CASE("re-sorting the particles does not change the bed trajectory beyond round-off", "[physics][bed]") {
+  // Re-sorting permutes storage and carries the tangential history by id; only the summation order of
+  // the contact forces changes. A lost or mis-signed history would change the friction forces at once.
+  omp_set_num_threads(1);
+  std::size_t moved_slots = 0;
+  auto trajectory = [&](int resort_every_steps) {
+    Simulation sim = bed(resort_every_steps);
+    sim.run(1000);
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) moved_slots += sim.particles().id[i] != i;
+    return positions_by_id(sim);
+  };
+  const std::vector<Vec3> sorted = trajectory(100), unsorted = trajectory(0);
+  REQUIRE(moved_slots > 100);  // the re-sort really permuted the store
+  double worst = 0.0;
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    worst = std::max(worst, (sorted[k] - unsorted[k]).norm() / kRadius);
+  INFO("worst position difference " << worst << " of the radius");
+  CHECK(worst < 1e-9);
+}

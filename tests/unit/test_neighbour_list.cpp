@@ -222,6 +222,48 @@ TEST_CASE("neighbour list equals the brute-force pair set, with history carried 
   }
 }
 
+TEST_CASE("permute moves every field and the wall history together, keyed by id", "[unit][neighbour]") {
+  std::mt19937_64 rng(41);
+  ParticleStore p = random_particles(rng, 300, 20.0 * 0.0035, 0.0035);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i] = Vec3(u(rng), u(rng), u(rng));
+    p.omega[i] = Vec3(u(rng), u(rng), u(rng));
+    p.force[i] = Vec3(u(rng), u(rng), u(rng));
+    p.torque[i] = Vec3(u(rng), u(rng), u(rng));
+    p.wall_history[i][i % kWallSlots] = WallHistorySlot{static_cast<std::int32_t>(i % 40), Vec3(1e-6 * i, 0, 0)};
+  }
+  const ParticleStore before = p;
+  NeighbourList nl(0.0007);
+  const std::vector<std::uint32_t> order = nl.cell_order(p);
+  p.permute(order);
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::uint32_t old = p.id[k];  // ids were 0..n-1 in the original order
+    moved += old != k;
+    REQUIRE(order[k] == old);
+    REQUIRE(p.index_of_id[old] == k);
+    REQUIRE(p.position[k] == before.position[old]);
+    REQUIRE(p.velocity[k] == before.velocity[old]);
+    REQUIRE(p.omega[k] == before.omega[old]);
+    REQUIRE(p.force[k] == before.force[old]);
+    REQUIRE(p.torque[k] == before.torque[old]);
+    REQUIRE(p.radius[k] == before.radius[old]);
+    REQUIRE(p.mass[k] == before.mass[old]);
+    REQUIRE(p.inv_mass[k] == before.inv_mass[old]);
+    REQUIRE(p.inv_inertia[k] == before.inv_inertia[old]);
+    for (int s = 0; s < kWallSlots; ++s) {
+      REQUIRE(p.wall_history[k][s].key == before.wall_history[old][s].key);
+      REQUIRE(p.wall_history[k][s].shear == before.wall_history[old][s].shear);
+    }
+  }
+  CHECK(moved > p.size() / 2);
+  // cell order really sorts by cell
+  CellGrid grid;
+  grid.build(p.position, 2.0 * *std::max_element(p.radius.begin(), p.radius.end()) + nl.skin());
+  for (std::size_t k = 1; k < p.size(); ++k) REQUIRE(grid.particle_cell[k - 1] <= grid.particle_cell[k]);
+}
+
 TEST_CASE("1 and 2 threads build identical lists", "[unit][neighbour]") {
   std::mt19937_64 rng(21);
   const ParticleStore p = clustered_particles(rng, 0.0035);
