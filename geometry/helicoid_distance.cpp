@@ -213,6 +213,12 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
 
 void WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
   if (ul > uh) return;
+  // Bound over all u: h(u) >= r^2 sin^2 u >= r^2 min(1, (2u/pi)^2) (distance to the line of the radial
+  // segment), so D >= min(a b / (a + b) s^2, r^2) with a = 4 r^2 / pi^2, b = c^2.  Prunes faces far
+  // from the point before any trigonometry.
+  const double a = r2_ * (4.0 / (kPi * kPi));
+  const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
+  if (bound >= best.d2) return;
   if (merged_) {
     convex_piece(s, -up_, up_, ul, uh, best);
   } else {

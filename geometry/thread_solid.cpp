@@ -109,7 +109,7 @@ FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal
 }
 
 FaceHit ThreadSolid::face_window(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta,
-                                 double a, double b, int clip_a, int clip_b) const noexcept {
+                                 double a, double b, int clip_a, int clip_b, double limit2) const noexcept {
   // The global minimiser t satisfies |t - tf| <= |w - tf| for every feasible well centre w (the
   // horizontal part of D is smallest at a well centre), so a window of at most one turn suffices.
   const double tf = L.tau + delta;
@@ -125,16 +125,18 @@ FaceHit ThreadSolid::face_window(const helicoid::WellProfile& wp, const ThreadLo
     hi = std::min(b, tf + bound);
   }
   return face_min(wp, L, face, delta, lo, hi, lo == a ? clip_a : FaceHit::kNone, hi == b ? clip_b : FaceHit::kNone,
-                  1e300);
+                  limit2);
 }
 
-FaceHit ThreadSolid::front_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept {
-  return face_window(wp, L, 0, 0.0, t_start, 0.0, FaceHit::kBottomClip, upper_clip());
+FaceHit ThreadSolid::front_global(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                  double limit2) const noexcept {
+  return face_window(wp, L, 0, 0.0, t_start, 0.0, FaceHit::kBottomClip, upper_clip(), limit2);
 }
 
-FaceHit ThreadSolid::back_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept {
+FaceHit ThreadSolid::back_global(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                 double limit2) const noexcept {
   return face_window(wp, L, 1, spec.thickness_angle, back_lower(), back_upper(), FaceHit::kBottomClip,
-                     upper_clip());
+                     upper_clip(), limit2);
 }
 
 FaceHit ThreadSolid::front_below(const ThreadLocal& L, const helicoid::WellProfile& wp,
@@ -222,8 +224,8 @@ FaceHit ThreadSolid::end_hit(const ThreadLocal& L) const noexcept {
   return hit;
 }
 
-FaceHit ThreadSolid::nearest(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept {
-  FaceHit best = front_global(L, wp);
+FaceHit ThreadSolid::nearest(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2) const noexcept {
+  FaceHit best = front_global(L, wp, limit2);
   if (spec.thickness_angle == 0.0) {
     if (best.clip == FaceHit::kEnd) {
       best.face = 2;
@@ -233,11 +235,11 @@ FaceHit ThreadSolid::nearest(const ThreadLocal& L, const helicoid::WellProfile& 
     }
     return best;
   }
-  const FaceHit back = back_global(L, wp);
+  const FaceHit back = back_global(L, wp, std::min(limit2, best.d2));
   if (back.d2 < best.d2) best = back;
   if (spec.end_face) {
     const FaceHit end = end_hit(L);
-    if (end.d2 < best.d2) best = end;
+    if (end.d2 < best.d2 && end.d2 < limit2) best = end;
   }
   return best;
 }

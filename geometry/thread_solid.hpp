@@ -114,8 +114,9 @@ struct ThreadSolid {
   ThreadLocal local(const Vec3& p) const noexcept;
   bool contains(const ThreadLocal& L) const noexcept;
   helicoid::WellProfile profile(const ThreadLocal& L) const noexcept;
-  FaceHit front_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;
-  FaceHit back_global(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;
+  /// Global closest point of the front (back) face; none when it is not closer than sqrt(limit2) m.
+  FaceHit front_global(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
+  FaceHit back_global(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
   /// Whether the point lies in the thread's helical band: between a back and a front face turn at its
   /// own angle (within the clips), whatever its radius.  contains() = in_band() and radius in range.
   bool in_band(const ThreadLocal& L) const noexcept;
@@ -138,8 +139,9 @@ struct ThreadSolid {
     return L.y >= 0.0 || L.r < spec.root_radius || L.r > spec.tip_radius;
   }
   FaceHit end_hit(const ThreadLocal& L) const noexcept;
-  /// Global closest of the section's faces (beta = 0: side relabelled), unsigned.
-  FaceHit nearest(const ThreadLocal& L, const helicoid::WellProfile& wp) const noexcept;
+  /// Global closest of the section's faces (beta = 0: side relabelled), unsigned; none when it is not
+  /// closer than sqrt(limit2) m.
+  FaceHit nearest(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
   /// Body-frame surface point of a hit; inside selects the sign of distance and edge normals.
   SurfacePoint to_body(const FaceHit& h, const ThreadLocal& L, bool inside) const noexcept;
   /// Local query candidates of a free point (no reach test), the end-edge sharing resolved.
@@ -150,7 +152,7 @@ struct ThreadSolid {
   FaceHit face_min(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta, double lo,
                    double hi, int clip_lo, int clip_hi, double limit2) const noexcept;
   FaceHit face_window(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta, double a,
-                      double b, int clip_a, int clip_b) const noexcept;
+                      double b, int clip_a, int clip_b, double limit2) const noexcept;
   double back_lower() const noexcept { return t_start + spec.thickness_angle; }
   double back_upper() const noexcept { return spec.end_face ? 0.0 : spec.thickness_angle; }
   int upper_clip() const noexcept { return spec.end_face ? FaceHit::kEnd : FaceHit::kTopClip; }

@@ -178,7 +178,7 @@ SurfacePoint Worm::closest(const Vec3& p) const noexcept {
     const double gap = std::max({0.0, s.z_start - p.z(), p.z() - s.z_end});
     if (gap * gap >= best.d2) return false;
     const ThreadLocal L = sections_[i].local(p);
-    const FaceHit h = sections_[i].nearest(L, sections_[i].profile(L));
+    const FaceHit h = sections_[i].nearest(L, sections_[i].profile(L), best.d2);
     if (h.d2 < best.d2) {
       best = h;
       best_section = i;

@@ -228,7 +228,16 @@ TEST_CASE("ThreadSolid query cost", "[.][timing]") {
     auto t2 = cpu_now();
     const double nq = (t1 - t0) / pts.size();
     const double nc = (t2 - t1) / pts.size();
-    std::printf("ThreadSolid beta=%g deg: query %.0f ns/call, closest %.0f ns/call\n", beta, nq, nc);
+    // Worst case: only points with a face within reach (each needs a full Newton solve).
+    std::vector<Vec3> touching;
+    for (const Vec3& p : pts) {
+      if (thread.closest(p).distance < 0.0035) touching.push_back(p);
+    }
+    auto t3 = cpu_now();
+    for (const Vec3& p : touching) thread.query(p, 0.0035, [&](const SurfacePoint& s) { sink = sink + s.distance; });
+    auto t4 = cpu_now();
+    std::printf("ThreadSolid beta=%g deg: query %.0f ns/call, closest %.0f ns/call; query with a contact %.0f ns/call\n",
+                beta, nq, nc, (t4 - t3) / touching.size());
   }
 }
 

@@ -285,7 +285,13 @@ TEST_CASE("Worm query cost", "[.][timing]") {
   auto t1 = cpu_now();
   for (const Vec3& p : pts) sink = sink + worm.closest(p).distance;
   auto t2 = cpu_now();
-  std::printf("Worm (3 sections): query %.0f ns/call, closest %.0f ns/call\n",
-              (t1 - t0) / pts.size(),
-              (t2 - t1) / pts.size());
+  std::vector<Vec3> touching;
+  for (const Vec3& p : pts) {
+    if (worm.closest(p).distance < 0.0035) touching.push_back(p);
+  }
+  auto t3 = cpu_now();
+  for (const Vec3& p : touching) worm.query(p, 0.0035, [&](const SurfacePoint& s) { sink = sink + s.distance; });
+  auto t4 = cpu_now();
+  std::printf("Worm (3 sections): query %.0f ns/call, closest %.0f ns/call; query with a contact %.0f ns/call\n",
+              (t1 - t0) / pts.size(), (t2 - t1) / pts.size(), (t4 - t3) / touching.size());
 }
