@@ -19,7 +19,6 @@ struct Wall {
   std::string name;
   WallShape shape;
   RigidMotion motion;
-  double bound_radius = 0.0;  ///< radius around the axis within which contacts can happen (m), for motion bounds
 
   /// Emits every local closest surface point (world frame) closer than reach (m) to world point p.
   template <class Emit>
@@ -31,6 +30,16 @@ struct Wall {
             emit(SurfacePoint{motion.point_to_world(b.point), motion.direction_to_world(b.normal), b.distance,
                               b.feature});
           });
+        },
+        shape);
+  }
+  /// Largest distance of the surface from the spin axis (m), bounding how far a spin moves it;
+  /// 0 for planes (which translate but do not spin).
+  double spin_radius() const {
+    return std::visit(
+        [](const auto& s) -> double {
+          if constexpr (requires { s.max_radius(); }) return s.max_radius();
+          else return 0.0;
         },
         shape);
   }

@@ -136,7 +136,8 @@ struct ResultsFile::State {
       const ssize_t n = H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
       if (n < 0) fail("cannot list group '" + group_path + "'");
       std::string name(static_cast<std::size_t>(n) + 1, '\0');
-      H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
+      if (H5Lget_name_by_idx(group.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT) != n)
+        fail("cannot list group '" + group_path + "'");
       name.resize(static_cast<std::size_t>(n));
       names.push_back(std::move(name));
     }
@@ -293,7 +294,16 @@ struct ResultsFile::State {
     e.rows_on_disk = rows_kept;
   }
 
-  void flush() {
+  template <class T>
+  std::vector<T> read_rows(const Extendible<T>& e) const {
+    std::vector<T> values(e.rows_on_disk);
+    if (!values.empty())
+      check(H5Dread(e.dataset.get(), memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+            "read dataset '" + e.path + "'");
+    return values;
+  }
+
+  void write_buffers() {
     for (auto& [name, s] : series) write_pending(s.data);
     for (auto& [name, p] : profiles) write_pending(p);
     if (windows) {
@@ -302,7 +312,40 @@ struct ResultsFile::State {
       write_pending(windows->time_begin);
       write_pending(windows->time_end);
     }
+  }
+
+  void flush() {
+    write_buffers();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush");
+  }
+
+  /// Adds the paths of the per-window datasets (2-D, growing) under group_path, which is "" for the root.
+  void find_profiles(const std::string& group_path, std::vector<std::string>& found) const {
+    for (const std::string& name : members(group_path.empty() ? "/" : group_path)) {
+      const std::string path = group_path + "/" + name;
+      if (path == "/timeseries" || path == "/windows" || path == "/snapshots") continue;
+      H5Id object = own(H5Oopen(file.get(), path.c_str(), H5P_DEFAULT), H5Oclose, "open object '" + path + "'");
+      if (H5Iget_type(object.get()) == H5I_GROUP) {
+        find_profiles(path, found);
+      } else if (H5Iget_type(object.get()) == H5I_DATASET) {
+        H5Id space = own(H5Dget_space(object.get()), H5Sclose, "read the shape of '" + path + "'");
+        hsize_t dims[2], max_dims[2];
+        if (H5Sget_simple_extent_ndims(space.get()) == 2 && H5Sget_simple_extent_dims(space.get(), dims, max_dims) == 2 &&
+            max_dims[0] == H5S_UNLIMITED)
+          found.push_back(path);
+      }
+    }
+  }
+
+  /// Cuts every per-window dataset to the first `kept` windows (their buffers must be written).
+  void cut_profiles(hsize_t kept) {
+    std::vector<std::string> paths;
+    find_profiles("", paths);
+    for (const std::string& path : paths) {
+      auto it = profiles.find(path);
+      if (it == profiles.end()) it = profiles.emplace(path, open_extendible<double>(path)).first;
+      if (it->second.rows_on_disk > kept) truncate(it->second, kept);
+    }
   }
 
   /// File access of every results file: the HDF5 1.8 format. It stores large attributes (the scene
@@ -339,7 +382,7 @@ struct ResultsFile::State {
     rows = shortest;
   }
 
-  /// Reopens /windows/* and cuts them to the shortest.
+  /// Reopens /windows/* and cuts them and the per-window datasets to the shortest.
   void reopen_windows() {
     if (!exists("/windows")) return;
     Windows w{open_extendible<std::int64_t>("/windows/step_begin"), open_extendible<std::int64_t>("/windows/step_end"),
@@ -355,6 +398,7 @@ struct ResultsFile::State {
       if (e->rows_on_disk > shortest) truncate(*e, shortest);
     }
     windows = std::move(w);
+    cut_profiles(shortest);
   }
 
   /// Lists the snapshots; a group without its time attribute (written last) is removed.
@@ -569,6 +613,44 @@ SnapshotInfo ResultsFile::write_snapshot(std::int64_t step, double time, const P
 }
 
 const std::vector<SnapshotInfo>& ResultsFile::snapshots() const { return state().snapshots; }
+
+namespace {
+
+/// Rows before the first whose step is after `step`.
+template <class T>
+hsize_t rows_up_to(const std::vector<T>& steps, std::int64_t step) {
+  const auto after = std::find_if(steps.begin(), steps.end(), [&](T s) { return s > static_cast<T>(step); });
+  return static_cast<hsize_t>(after - steps.begin());
+}
+
+}  // namespace
+
+void ResultsFile::truncate_after(std::int64_t step) {
+  State& s = state();
+  s.write_buffers();
+  if (!s.series.empty()) {
+    const auto steps = s.series.find("step");
+    if (steps == s.series.end()) s.fail("truncate_after() needs the time series 'step'");
+    const hsize_t kept = rows_up_to(s.read_rows(steps->second.data), step);
+    for (auto& [name, series] : s.series)
+      if (series.data.rows_on_disk > kept) s.truncate(series.data, kept);
+    s.rows = kept;
+  }
+  if (s.windows) {
+    const hsize_t kept = rows_up_to(s.read_rows(s.windows->step_end), step);
+    for (auto* e : {&s.windows->step_begin, &s.windows->step_end})
+      if (e->rows_on_disk > kept) s.truncate(*e, kept);
+    for (auto* e : {&s.windows->time_begin, &s.windows->time_end})
+      if (e->rows_on_disk > kept) s.truncate(*e, kept);
+    s.cut_profiles(kept);
+  }
+  while (!s.snapshots.empty() && s.snapshots.back().step > step) {
+    const std::string& group = s.snapshots.back().group;
+    s.check(H5Ldelete(s.file.get(), group.c_str(), H5P_DEFAULT), "remove snapshot '" + group + "'");
+    s.snapshots.pop_back();
+  }
+  s.check(H5Fflush(s.file.get(), H5F_SCOPE_GLOBAL), "flush");
+}
 
 void ResultsFile::flush() { state().flush(); }
 

@@ -32,14 +32,19 @@ class ResultsFile {
   /// Creates path (replacing an existing file) and writes the run metadata.
   static ResultsFile create(const std::string& path, const RunInfo& info);
   /// Reopens a results file to continue a run after a restart: later appends extend the existing
-  /// datasets, snapshots continue the numbering. Repairs what a kill during a flush can leave:
-  /// time series and /windows/* are cut to their shortest, an unfinished snapshot group is removed.
+  /// datasets, snapshots continue the numbering. Repairs what a kill during a flush can leave: time
+  /// series are cut to the shortest, /windows/* and the per-window datasets (every growing 2-D
+  /// dataset) to the shortest of /windows/*, an unfinished snapshot group is removed.
   static ResultsFile open_append(const std::string& path);
+  /// Drops what was recorded after `step`, for a run that restarts from a checkpoint of that step:
+  /// time series rows whose /timeseries/step is larger, windows whose step_end is larger together
+  /// with their rows of every per-window dataset, and snapshots of later steps. Then flushes.
+  void truncate_after(std::int64_t step);
 
   ResultsFile(ResultsFile&&) noexcept;
+  /// Closes the file assigned over first.
   ResultsFile& operator=(ResultsFile&&) noexcept;
-  /// Move assignment closes the file assigned over first. The destructor calls close(); a failure
-  /// there is reported on stderr.
+  /// Calls close(); a failure there is reported on stderr.
   ~ResultsFile();
 
   /// Stages the value of /timeseries/<name> (unit: e.g. "Pa", "s", "1") for the open row.

@@ -17,7 +17,6 @@ Wall read_plane(YamlMap& w) {
   if (normal.norm() == 0.0) w.fail("normal", "[0, 0, 0]", "a non-zero normal vector");
   plane.normal = normal.normalized();
   wall.shape = plane;
-  wall.bound_radius = 0.0;
   return wall;
 }
 
@@ -29,7 +28,6 @@ Wall read_casing(YamlMap& w) {
   if (!(c.z_max > c.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
   Wall wall;
   wall.shape = c;
-  wall.bound_radius = c.radius;
   return wall;
 }
 
@@ -41,7 +39,6 @@ Wall read_shaft(YamlMap& w) {
   if (!(s.z_max > s.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
   Wall wall;
   wall.shape = s;
-  wall.bound_radius = s.radius;
   return wall;
 }
 
@@ -56,7 +53,6 @@ Wall read_cover(YamlMap& w, std::size_t index, Scene& scene) {
   d.facing = facing == "+z" ? 1 : -1;
   Wall wall;
   wall.shape = d;
-  wall.bound_radius = d.r_out;
   if (w.has("servo")) {
     YamlMap s = w.map("servo");
     ServoSettings servo;
@@ -66,7 +62,7 @@ Wall read_cover(YamlMap& w, std::size_t index, Scene& scene) {
     servo.direction = -d.facing;
     servo.relaxation = s.number("relaxation", 0.2, {0.0, 1.0, true, false});
     servo.integral_time = s.number("integral_time", 0.05, Range::non_negative());
-    servo.max_speed = s.number("max_speed", 0.0, Range::non_negative());
+    servo.max_speed = s.number("max_speed", 0.1, Range::positive());
     s.finish();
     scene.servos.push_back(servo);
   }
@@ -102,7 +98,6 @@ Wall read_worm(YamlMap& w) {
   } catch (const std::invalid_argument& e) {
     w.fail("sections", describe_node(sections), std::string("a consistent worm: ") + e.what());
   }
-  wall.bound_radius = spec.tip_radius;
   return wall;
 }
 

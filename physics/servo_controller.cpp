@@ -6,7 +6,7 @@
 namespace pressdem {
 
 ServoController::ServoController(ServoSettings settings, double skin, double dt) : settings_(settings) {
-  if (settings_.max_speed <= 0.0) settings_.max_speed = 0.25 * skin / dt;
+  settings_.max_speed = std::min(settings_.max_speed, 0.25 * skin / dt);
 }
 
 void ServoController::update(std::vector<Wall>& walls, const std::vector<WallLoad>& loads, double dt) {

@@ -20,7 +20,7 @@ struct ServoSettings {
   double direction = 1.0;          ///< +1: opening moves the cover to +z, -1: to -z
   double relaxation = 0.2;         ///< fraction of the force error removed per step by the P part (-)
   double integral_time = 0.05;     ///< s; 0 = proportional only
-  double max_speed = 0.0;          ///< m/s; 0 = 0.25 skin per step
+  double max_speed = 0.1;          ///< m/s, further capped at 0.25 skin per step (rebuild bound)
   double stiffness = 2000.0;       ///< wall contact normal stiffness kn (N/m)
 };
 

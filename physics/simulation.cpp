@@ -137,7 +137,7 @@ void Simulation::maintain_neighbours() {
   double wall_moved = 0.0;
   for (std::size_t k = 0; k < walls_.size(); ++k)
     wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(wall_pose_at_build_[k], walls_[k].motion,
-                                                                      walls_[k].bound_radius));
+                                                                      walls_[k].spin_radius()));
   const bool resort = config_.resort_every_steps > 0 && step_ > 0 && step_ % config_.resort_every_steps == 0;
   if (!resort && !neighbours_.needs_rebuild(particles_.position, wall_moved)) return;
   if (resort) particles_.permute(neighbours_.cell_order(particles_));
