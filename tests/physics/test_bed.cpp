@@ -1,6 +1,7 @@
 /// A settling bed of 1000 reference balls: the energy ledger closes, and the trajectory does not depend
 /// on the number of OpenMP threads (DESIGN.md section 3: one race-free strategy, fixed-order reductions).
 #include <cmath>
+#include <iomanip>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -67,7 +68,7 @@ TEST_CASE("settling bed of 1000 balls: the energy ledger closes within 1 % of it
     worst = std::max(worst, sim.ledger().relative_residual());
   }
   const EnergyLedger& l = sim.ledger();
-  INFO("worst |residual| / scale " << worst << "; final: kinetic " << l.kinetic() << " J, spring " << l.spring
+  INFO(std::setprecision(8) << "worst |residual| / scale " << worst << "; final: kinetic " << l.kinetic() << " J, spring " << l.spring
                                    << " J, gravity work " << l.gravity_work << " J, slip " << l.slip
                                    << " J, damping " << l.damping << " J, residual " << l.residual() << " J, scale "
                                    << l.scale << " J; pairs " << sim.neighbours().pair_count());
@@ -95,7 +96,7 @@ TEST_CASE("1 and 2 threads give the same bed trajectory", "[physics][bed][thread
     worst = std::max(worst, (x1[k] - x2[k]).norm() / x1[k].norm());
     identical += x1[k] == x2[k];
   }
-  INFO("worst relative position difference " << worst << ", bit-identical positions " << identical << " of "
+  INFO(std::setprecision(8) << "worst relative position difference " << worst << ", bit-identical positions " << identical << " of "
                                              << x1.size() << "; ledger residual " << l1.residual() << " vs "
                                              << l2.residual() << " J");
   CHECK(worst < 1e-12);
@@ -120,6 +121,6 @@ TEST_CASE("re-sorting the particles does not change the bed trajectory beyond ro
   double worst = 0.0;
   for (std::size_t k = 0; k < sorted.size(); ++k)
     worst = std::max(worst, (sorted[k] - unsorted[k]).norm() / kRadius);
-  INFO("worst position difference " << worst << " of the radius");
+  INFO(std::setprecision(8) << "worst position difference " << worst << " of the radius");
   CHECK(worst < 1e-9);
 }

@@ -4,6 +4,7 @@
 /// Bray 2004 for the rotational contribution). Just below it the run stays bounded; just above it the
 /// guards stop the run and say so.
 #include <cmath>
+#include <iomanip>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -73,12 +74,12 @@ TEST_CASE("0.98 dt_crit stays bounded with the contact sticking", "[physics][sta
   // 0.5: the overlap swings between 0.5 and 1.5 times the static one, so the normal force never
   // vanishes and the contact sticks throughout (the premise of the linear stability limit)
   const double normal_excitation = GENERATE(0.5, 0.0);
-  INFO("normal excitation " << normal_excitation << " x the static overlap");
+  INFO(std::setprecision(8) << "normal excitation " << normal_excitation << " x the static overlap");
   {
     SECTION("the scheme: energy, speed and overlap stay bounded (guards only warn)") {
       Simulation sim = excited_ball(0.98, 1e6, normal_excitation, GuardAction::warn);
       const Bounds b = run_bounded(sim, steps);
-      INFO("dt " << sim.config().dt << " s; max (mechanical - gravity work) " << b.worst_energy << " J vs initial "
+      INFO(std::setprecision(8) << "dt " << sim.config().dt << " s; max (mechanical - gravity work) " << b.worst_energy << " J vs initial "
                  << b.e0 << " J; max speed " << b.worst_speed << " m/s; max overlap " << b.worst_overlap
                  << " of R; final relative residual " << sim.ledger().relative_residual());
       CHECK(sim.step_count() == steps);
@@ -91,7 +92,7 @@ TEST_CASE("0.98 dt_crit stays bounded with the contact sticking", "[physics][sta
     SECTION("no stop guard trips (a large residual limit leaves only the instability detectors)") {
       Simulation sim = excited_ball(0.98, 1e6, normal_excitation);
       const Bounds b = run_bounded(sim, steps);
-      INFO("guard: " << b.guard);
+      INFO(std::setprecision(8) << "guard: " << b.guard);
       CHECK(b.guard.empty());
       CHECK(sim.step_count() == steps);
     }
@@ -102,10 +103,10 @@ TEST_CASE("1.05 dt_crit is stopped by a guard naming dt_crit and a suggested dt"
   single_thread();
   for (const double normal_excitation : {0.5, 0.0}) {
     for (const double residual_limit : {1e6, 0.05}) {
-      INFO("normal excitation " << normal_excitation << ", guards.max_energy_residual = " << residual_limit);
+      INFO(std::setprecision(8) << "normal excitation " << normal_excitation << ", guards.max_energy_residual = " << residual_limit);
       Simulation sim = excited_ball(1.05, residual_limit, normal_excitation);
       const Bounds b = run_bounded(sim, 20000);
-      INFO("stopped at step " << sim.step_count() << ": " << b.guard);
+      INFO(std::setprecision(8) << "stopped at step " << sim.step_count() << ": " << b.guard);
       REQUIRE(!b.guard.empty());
       CHECK(b.guard.find("dt_crit") != std::string::npos);
       CHECK(b.guard.find("suggested dt") != std::string::npos);
@@ -132,7 +133,7 @@ TEST_CASE("no guard trips at the apex of a free flight", "[physics][stability]")
   } catch (const GuardTripped& e) {
     guard = e.what();
   }
-  INFO("guard: " << guard);
+  INFO(std::setprecision(8) << "guard: " << guard);
   CHECK(guard.empty());
   CHECK(sim.step_count() == 3000);
 }

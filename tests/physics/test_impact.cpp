@@ -2,6 +2,7 @@
 /// restitution and contact time, undamped, with local (Cundall) damping and with viscous dashpots,
 /// ball-ball head-on, and oblique impact in gross sliding.
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 
 #include <catch2/catch.hpp>
@@ -35,7 +36,7 @@ TEST_CASE("undamped normal impact on a plane: e = 1, contact time pi sqrt(m/k)",
   const Collision c = collide(sim, floor_gap, [&](const Simulation& s) { watch.observe(s); });
   const double expected_tc = pi * std::sqrt(kMass / kStiffness);  // 6.657e-4 s
   const double e = sim.particles().velocity[0].z() / v0;
-  INFO("restitution " << e << ", contact time " << c.contact_time() << " s vs " << expected_tc
+  INFO(std::setprecision(8) << "restitution " << e << ", contact time " << c.contact_time() << " s vs " << expected_tc
                       << " s, ledger residual " << watch.worst << " of KE0");
   CHECK(expected_tc == Approx(6.657e-4).epsilon(1e-4));
   CHECK(std::abs(e - 1.0) < 2e-3);
@@ -71,7 +72,7 @@ TEST_CASE("ball-ball head-on: contact time pi sqrt(m_eff/k), m_eff = m/2", "[phy
     const Collision c = collide(sim, gap, [&](const Simulation& s) { watch.observe(s); });
     const double approach = k.v_left - k.v_right;
     const double e = (velocity(sim, 1).x() - velocity(sim, 0).x()) / approach;
-    INFO("restitution " << e << ", contact time " << c.contact_time() << " s vs " << expected_tc
+    INFO(std::setprecision(8) << "restitution " << e << ", contact time " << c.contact_time() << " s vs " << expected_tc
                         << " s, ledger residual " << watch.worst << " of KE0");
     CHECK(std::abs(e - 1.0) < 2e-3);
     CHECK(std::abs(c.contact_time() - expected_tc) < sim.config().dt);
@@ -97,7 +98,7 @@ TEST_CASE("local damping 0.14: e = sqrt((1-a)/(1+a)), asymmetric half periods", 
   const double expected_tc =
       0.5 * pi * (std::sqrt(kMass / (kStiffness * (1 + a))) + std::sqrt(kMass / (kStiffness * (1 - a))));
   const double e = sim.particles().velocity[0].z() / v0;
-  INFO("restitution " << e << " vs " << expected_e << ", contact time " << c.contact_time() << " s vs "
+  INFO(std::setprecision(8) << "restitution " << e << " vs " << expected_e << ", contact time " << c.contact_time() << " s vs "
                       << expected_tc << " s, damping work " << sim.ledger().damping << " J, ledger residual "
                       << watch.worst << " of KE0");
   CHECK(expected_e == Approx(0.8686).epsilon(1e-4));
@@ -127,7 +128,7 @@ TEST_CASE("viscous damping ratio 0.14: e = exp(-pi z / sqrt(1 - z^2))", "[physic
     const double expected_e = std::exp(-pi * z / std::sqrt(1 - z * z));
     const double expected_tc = pi * std::sqrt(kMass / kStiffness) / std::sqrt(1 - z * z);
     const double e = sim.particles().velocity[0].z() / v0;
-    INFO("restitution " << e << " vs " << expected_e << ", contact time " << c.contact_time() << " s vs "
+    INFO(std::setprecision(8) << "restitution " << e << " vs " << expected_e << ", contact time " << c.contact_time() << " s vs "
                         << expected_tc << " s, ledger residual " << watch.worst << " of KE0");
     CHECK(expected_e == Approx(0.6413).epsilon(1e-4));
     CHECK(e == Approx(expected_e).epsilon(5e-3));
@@ -146,7 +147,7 @@ TEST_CASE("viscous damping ratio 0.14: e = exp(-pi z / sqrt(1 - z^2))", "[physic
       most_tensile = std::min({most_tensile, load.normal_force, -load.force.z(), s.particles().force[0].z()});
     });
     const double e = sim.particles().velocity[0].z() / v0;
-    INFO("restitution " << e << ", contact time " << c.contact_time() << " s, most tensile " << most_tensile
+    INFO(std::setprecision(8) << "restitution " << e << ", contact time " << c.contact_time() << " s, most tensile " << most_tensile
                         << " N, ledger residual " << watch.worst << " of KE0");
     CHECK(contact_steps > 500);
     CHECK(most_tensile == 0.0);
@@ -170,7 +171,7 @@ TEST_CASE("oblique impact in gross sliding: tangential impulse mu (1+e) m vn", "
   const double mu = 0.1;
   for (const double speed : {1.0, 0.1}) {
     const double vn = speed, vt = speed;
-    INFO("vn = vt = " << speed << " m/s");
+    INFO(std::setprecision(8) << "vn = vt = " << speed << " m/s");
     Simulation sim = ball_on_floor(base_config(mu), Vec3(vt, 0, -vn));
     LedgerWatch watch{0.5 * kMass * (vn * vn + vt * vt)};
     const Collision c = collide(sim, floor_gap, [&](const Simulation& s) { watch.observe(s); });
@@ -181,7 +182,7 @@ TEST_CASE("oblique impact in gross sliding: tangential impulse mu (1+e) m vn", "
     const double rigid_spin = 2.5 * mu * (1 + e) * vn;  // R w', along +y for motion along +x
     const double delta_max = vn * std::sqrt(kMass / kStiffness);
     const double engine_spin = rigid_spin * (1.0 - pi * delta_max / (8.0 * kRadius));
-    INFO("e " << e << ", tangential drop " << vt - v.x() << " vs " << expected_dvt << ", R w' " << kRadius * w.y()
+    INFO(std::setprecision(8) << "e " << e << ", tangential drop " << vt - v.x() << " vs " << expected_dvt << ", R w' " << kRadius * w.y()
               << " vs rigid " << rigid_spin << " / mid-overlap arm " << engine_spin << ", slip "
               << sim.ledger().slip << " J, ledger residual " << watch.worst << " of KE0, contact "
               << c.contact_time() << " s");

@@ -1,6 +1,7 @@
 /// Free fall with and without local damping, sliding to rolling on a plane, and a ball on an incline:
 /// rigid-body mechanics of a sphere with Coulomb friction against the analytic answers.
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <vector>
 
@@ -50,7 +51,7 @@ TEST_CASE("free fall accelerates at g, and at (1 - alpha) g with local damping",
   // Local damping acts on the total unbalanced force, gravity included (PFC manual, "local damping";
   // Cundall 1987): F = m g - alpha |m g| sign(v) = (1 - alpha) m g for a falling ball.
   for (const double alpha : {0.0, 0.14, 0.7}) {
-    INFO("alpha = " << alpha);
+    INFO(std::setprecision(8) << "alpha = " << alpha);
     SimulationConfig config = base_config();
     config.gravity = Vec3(0.0, -kG, 0.0);
     config.damping = alpha > 0.0 ? DampingModel::local : DampingModel::none;
@@ -69,7 +70,7 @@ TEST_CASE("free fall accelerates at g, and at (1 - alpha) g with local damping",
       watch.observe(sim);
     }
     const double a = (sim.particles().velocity[0].y() - v1) / (sim.time() - t1);
-    INFO("acceleration " << a << " vs " << -(1 - alpha) * kG << ", damping work " << sim.ledger().damping
+    INFO(std::setprecision(8) << "acceleration " << a << " vs " << -(1 - alpha) * kG << ", damping work " << sim.ledger().damping
                          << " J, ledger residual " << watch.worst << " of KE0");
     CHECK(std::abs(a / (-(1.0 - alpha) * kG) - 1.0) < 1e-6);
     CHECK(sim.particles().velocity[0].x() == 0.0);
@@ -107,7 +108,7 @@ TEST_CASE("sliding to rolling: final speed 5/7 v0, slip work = kinetic energy lo
   }
   const double speed = speed_sum / samples, rolling = spin_sum / samples;
   const double ke_lost = ke0 - sim.ledger().kinetic();
-  INFO("final speed " << speed << " vs " << 5.0 / 7.0 * v0 << ", R w " << rolling << ", slip " << sim.ledger().slip
+  INFO(std::setprecision(8) << "final speed " << speed << " vs " << 5.0 / 7.0 * v0 << ", R w " << rolling << ", slip " << sim.ledger().slip
                       << " J vs KE lost " << ke_lost << " J vs 2/7 KE0 " << 2.0 / 7.0 * ke0
                       << " J, ledger residual " << watch.worst << " of KE0");
   CHECK(speed == Approx(5.0 / 7.0 * v0).epsilon(5e-3));
@@ -128,7 +129,7 @@ TEST_CASE("ball on an incline: rolls at 5/7 g sin(theta) below tan(theta) = 3.5 
     const double theta = degrees * pi / 180.0;
     const bool rolls = std::tan(theta) < 3.5 * mu;
     const double expected = rolls ? 5.0 / 7.0 * kG * std::sin(theta) : kG * (std::sin(theta) - mu * std::cos(theta));
-    INFO("theta = " << degrees << " deg, " << (rolls ? "rolling" : "sliding"));
+    INFO(std::setprecision(8) << "theta = " << degrees << " deg, " << (rolls ? "rolling" : "sliding"));
     SimulationConfig config = base_config(mu);
     config.gravity = kG * Vec3(std::sin(theta), 0.0, -std::cos(theta));
     Simulation sim = resting_ball(config, Vec3::Zero());
@@ -149,7 +150,7 @@ TEST_CASE("ball on an incline: rolls at 5/7 g sin(theta) below tan(theta) = 3.5 
     }
     const double a = slope(t, v);
     const double slip_rate = slope(t, slip);
-    INFO("acceleration " << a << " vs " << expected << " m/s^2, slip-velocity rate " << slip_rate
+    INFO(std::setprecision(8) << "acceleration " << a << " vs " << expected << " m/s^2, slip-velocity rate " << slip_rate
                          << " m/s^2, ledger residual " << watch.worst << " of the energy scale");
     CHECK(a == Approx(expected).epsilon(5e-3));
     if (rolls) CHECK(std::abs(slip_rate) < 1e-3 * expected);
