@@ -39,6 +39,8 @@ class WellProfile {
 
   /// D(u) (m^2) and the best radius for that u (m).
   double distance2(double u, double s, double& rho) const noexcept;
+  /// dD/du (m^2/rad).
+  double slope(double u, double s) const noexcept { return derivative(u, s); }
 
   double radius() const noexcept { return r_; }
 

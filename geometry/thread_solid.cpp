@@ -194,6 +194,18 @@ FaceHit ThreadSolid::back_below(const ThreadLocal& L, const helicoid::WellProfil
   return hit;
 }
 
+FaceHit ThreadSolid::clip_edge(const ThreadLocal& L, const helicoid::WellProfile& wp, int face, bool top,
+                               double limit2) const noexcept {
+  const double delta = face == 0 ? 0.0 : spec.thickness_angle;
+  const double t = top ? (face == 0 ? 0.0 : back_upper()) : (face == 0 ? t_start : back_lower());
+  const int clip = top ? upper_clip() : FaceHit::kBottomClip;
+  // The edge point is a local minimum on the face only if the distance does not fall into the face.
+  const double w = L.phi + kTwoPi * std::round((t - L.phi) / kTwoPi);
+  const double slope = wp.slope(t - w, L.tau + delta - w);
+  if (top ? slope > 0.0 : slope < 0.0) return FaceHit{};
+  return face_min(wp, L, face, delta, t, t, clip, clip, limit2);
+}
+
 void ThreadSolid::face_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2,
                                   FaceHit& front, FaceHit& back) const noexcept {
   if (in_band(L)) {

@@ -128,6 +128,10 @@ struct ThreadSolid {
   FaceHit back_above(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
   /// Back face of the turn below the point (for points in the band).
   FaceHit back_below(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2 = 1e300) const noexcept;
+  /// Closest point of a clip edge of the front (face 0) or back (face 1) face: the radial segment where
+  /// the face meets the z_end plane (top) or the z_start plane (bottom); none beyond sqrt(limit2) m.
+  FaceHit clip_edge(const ThreadLocal& L, const helicoid::WellProfile& wp, int face, bool top,
+                    double limit2) const noexcept;
   /// The front and back candidates a free point sees: outside the band the front face below and the
   /// back face above; in the band (radius outside the thread: shaft or beyond the tip) the front face
   /// above and the back face below, reached around the root or tip edge.

@@ -126,7 +126,8 @@ Worm::Worm(const WormSpec& spec) : tip_radius_(spec.tip_radius) {
         s.edge_lo = arcs[k].lo_tag;
         s.edge_hi = arcs[k].hi_tag;
         for (const JoinStep::EdgeTag& tag : {s.edge_lo, s.edge_hi}) {
-          if (tag.kind >= 0) flags_[tag.section].stepped[tag.kind][tag.clip == FaceHit::kTopClip ? 0 : 1] = true;
+          if (tag.kind >= 0)
+            flags_[tag.section].step[tag.kind][tag.clip == FaceHit::kTopClip ? 0 : 1] = static_cast<int>(steps_.size());
         }
         steps_.push_back(s);
       }
@@ -227,7 +228,22 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
     const ThreadLocal L = s.local(p);
     const helicoid::WellProfile wp = s.profile(L);
     FaceHit f, b;
-    s.face_candidates(L, wp, std::max(cand[0].d2, cand[1].d2), f, b);
+    const double limit = std::max(cand[0].d2, cand[1].d2);
+    s.face_candidates(L, wp, limit, f, b);
+    if (p.z() > s.spec.z_end || p.z() < s.spec.z_start) {
+      // Beyond the section's join plane a clip edge that borders a step is also seen, around the
+      // convex edge between step and face (a continuous edge is the neighbour's face edge too).
+      const bool top = p.z() > s.spec.z_end;
+      const Flags& fl = flags_[i];
+      if (fl.step[0][top ? 0 : 1] >= 0) {
+        const FaceHit e = s.clip_edge(L, wp, 0, top, std::min(limit, f.d2));
+        if (e.valid()) f = e;
+      }
+      if (fl.step[1][top ? 0 : 1] >= 0) {
+        const FaceHit e = s.clip_edge(L, wp, 1, top, std::min(limit, b.d2));
+        if (e.valid()) b = e;
+      }
+    }
     if (f.valid() && f.d2 < cand[0].d2) {
       cand[0] = f;
       cand_section[0] = i;
@@ -256,45 +272,57 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
     }
     return n;
   }
-  // Join steps: the nearest one whose point is a true local minimum (see ThreadSolid::free_candidates
-  // for the edge rule: a point on an edge shared by two faces counts once, when both faces agree).
+  // Face candidates in the body frame (needed to compare them with step points).
+  SurfacePoint face_point[2];
+  for (int k = 0; k < 2; ++k) {
+    if (cand_section[k] >= 0) face_point[k] = sections_[cand_section[k]].to_body(cand[k], cand_local[k], false);
+  }
+  // Join steps: the nearest one whose point is a true local minimum (the edge rule of
+  // ThreadSolid::free_candidates: a point on an edge shared by a step and a face counts once, when
+  // both report that same point).
+  const double same = 1e-12 * tip_radius_;
   const JoinStep* step = nullptr;
   JoinStep::Hit step_hit;
   step_hit.d2 = limit2;
-  bool absorbed[2] = {false, false};
-  auto matches = [&](const JoinStep::EdgeTag& tag) {
-    return tag.kind >= 0 && cand_section[tag.kind] == tag.section && cand[tag.kind].clip == tag.clip;
-  };
+  int merged_kind = -1;
   for (const JoinStep& s : steps_) {
     const double dz = p.z() - s.z;
     if (dz * dz >= step_hit.d2) continue;
     const JoinStep::Hit h = s.closest(p);
     if (h.d2 >= step_hit.d2) continue;
     bool ok;
+    int kind = -1;
     if (h.edge == 0) {
       // From the step's free side, or around its root or tip arc edge.
       const double r = std::hypot(p.x(), p.y());
       ok = s.facing * dz >= 0.0 || r < s.r_in || r > s.r_out;
     } else {
-      ok = matches(h.edge < 0 ? s.edge_lo : s.edge_hi);
+      const JoinStep::EdgeTag& tag = h.edge < 0 ? s.edge_lo : s.edge_hi;
+      kind = tag.kind;
+      ok = kind >= 0 && cand_section[kind] == tag.section && cand[kind].clip == tag.clip &&
+           (face_point[kind].point - h.q).norm() <= same;
     }
     if (ok) {
       step_hit = h;
       step = &s;
+      merged_kind = kind;
     }
   }
-  if (step && step_hit.edge != 0) {
-    const JoinStep::EdgeTag& tag = step_hit.edge < 0 ? step->edge_lo : step->edge_hi;
-    absorbed[tag.kind] = true;
-  }
   for (int k = 0; k < 2; ++k) {
-    if (cand_section[k] < 0 || absorbed[k]) continue;
+    if (cand_section[k] < 0 || k == merged_kind) continue;
     const FaceHit& h = cand[k];
     if (h.clip == FaceHit::kEnd) continue;  // reported with the end face
-    if ((h.clip == FaceHit::kTopClip || h.clip == FaceHit::kBottomClip) &&
-        flags_[cand_section[k]].stepped[k][h.clip == FaceHit::kTopClip ? 0 : 1])
-      continue;  // on an edge bordering a step whose own closest point lies elsewhere
-    out[n++] = sections_[cand_section[k]].to_body(h, cand_local[k], false);
+    if (h.clip == FaceHit::kTopClip || h.clip == FaceHit::kBottomClip) {
+      // On an edge bordering a step: a local minimum only where the step does not continue the
+      // surface (radially outside the step, e.g. next to a root-radius change).
+      const int si = flags_[cand_section[k]].step[k][h.clip == FaceHit::kTopClip ? 0 : 1];
+      if (si >= 0) {
+        const JoinStep& s = steps_[si];
+        const double rho = std::hypot(face_point[k].point.x(), face_point[k].point.y());
+        if (rho >= s.r_in - same && rho <= s.r_out + same) continue;
+      }
+    }
+    out[n++] = face_point[k];
   }
   if (last_visited) {
     const FaceHit end = sections_[last].end_hit(last_local);

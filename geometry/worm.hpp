@@ -80,7 +80,7 @@ struct Worm {
 
  private:
   struct Flags {
-    bool stepped[2][2] = {{false, false}, {false, false}};  ///< [front/back][top/bottom clip] edge borders a step
+    int step[2][2] = {{-1, -1}, {-1, -1}};  ///< [front/back][top/bottom clip]: index of the step the edge borders, or -1
   };
   bool section_near(int i, double z, double margin) const noexcept;
   SurfacePoint step_point(const JoinStep& s, const JoinStep::Hit& h, const Vec3& p, bool inside) const noexcept;

@@ -170,7 +170,8 @@ TEST_CASE("ThreadSolid query emits every local closest point once", "[geometry][
             best = std::min(best, s.distance);
           }
           if (g.distance < 0.0) REQUIRE(got.size() == 1);
-          if (g.distance < reach) REQUIRE(std::abs(best - g.distance) < 1e-12);
+          // Below z_start (inside the first cover) a face seen through the clip is not a contact.
+          if (g.distance < reach && p.z() >= spec.z_start) REQUIRE(std::abs(best - g.distance) < 1e-12);
         }
       }
     }

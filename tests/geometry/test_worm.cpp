@@ -138,7 +138,7 @@ void add_step_patches(const std::vector<ThreadSpec>& secs, std::vector<Patch>& o
 std::vector<Vec3> worm_points(const std::vector<ThreadSpec>& secs, Rng& rng) {
   std::vector<Vec3> pts;
   for (const ThreadSpec& s : secs) {
-    std::vector<Vec3> more = thread_test_points(s, rng);
+    std::vector<Vec3> more = thread_test_points(s, rng, 2);
     pts.insert(pts.end(), more.begin(), more.end());
   }
   for (int j = 1; j < 3; ++j) {
@@ -237,11 +237,12 @@ TEST_CASE("Worm query: one contact per feature, local minima, global one include
         if (std::abs(s.point.z() - 0.1) < 1e-9 || std::abs(s.point.z() - 0.2) < 1e-9) ++joins_touched;
       }
       if (g.distance < 0.0) REQUIRE(got.size() == 1);
-      // Where ball centres live (between shaft and casing) the global point is among those emitted.
-      // Inside the root radius or beyond the tip, next to a join, the per-section selection can miss
-      // it; the emitted points are still genuine local minima there (checked above).
+      // Where ball centres live (between shaft and casing, above the start clip, which lies inside a
+      // cover) the global point is among those emitted.  Inside the root radius or beyond the tip next
+      // to a join, or below z_start, the per-section selection can miss it; the emitted points are
+      // still genuine local minima there (checked above).
       const double r = std::hypot(p.x(), p.y());
-      if (g.distance < reach && r >= 0.017 && r <= kR) REQUIRE(std::abs(best - g.distance) < 1e-12);
+      if (g.distance < reach && r >= 0.017 && r <= kR && p.z() >= kZ0) REQUIRE(std::abs(best - g.distance) < 1e-12);
     }
     CHECK(joins_touched > 0);
   }
