@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 /// Finds the node of a dotted path: segments are map keys, `name[3]` indexes a list, and a list
 /// of maps may also be entered by an item's `name` (walls.worm).
 YAML::Node resolve(YAML::Node root, const std::string& path, const std::string& file, const YAML::Node& at) {
-  YAML::Node node = root;
+  YAML::Node node;
+  node.reset(root);
   std::stringstream ss(path);
   std::string segment, walked;
   while (std::getline(ss, segment, '.')) {
@@ -41,10 +42,10 @@ YAML::Node resolve(YAML::Node root, const std::string& path, const std::string& 
     if (node.IsMap()) {
       if (!node[name].IsDefined())
         YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a path to an existing key ('" + walked + "' is not in the scene)");
-      next = node[name];
+      next.reset(node[name]);
     } else if (node.IsSequence()) {
       for (std::size_t k = 0; k < node.size(); ++k)
-        if (node[k].IsMap() && node[k]["name"].IsDefined() && node[k]["name"].Scalar() == name) next = node[k];
+        if (node[k].IsMap() && node[k]["name"].IsDefined() && node[k]["name"].Scalar() == name) next.reset(node[k]);
       if (!next.IsDefined())
         YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a path to an existing key (no item named '" + name + "')");
     } else {
@@ -53,9 +54,9 @@ YAML::Node resolve(YAML::Node root, const std::string& path, const std::string& 
     if (index >= 0) {
       if (!next.IsSequence() || index >= static_cast<int>(next.size()))
         YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a valid list index at '" + walked + "'");
-      next = next[index];
+      next.reset(YAML::Node(next[index]));
     }
-    node = next;
+    node.reset(next);
   }
   return node;
 }
