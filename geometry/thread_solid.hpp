@@ -88,10 +88,14 @@ struct ThreadSolid {
   SurfacePoint closest(const Vec3& p) const noexcept;
   /// Signed distance (m): > 0 on the free side, < 0 inside the material (unsigned for beta = 0).
   double signed_distance(const Vec3& p) const noexcept { return closest(p).distance; }
-  /// Calls emit(const SurfacePoint&) once for every distinct local closest point closer than reach (m):
-  /// the front face of the turn below a free point, the back face of the turn above, the end face when
-  /// it faces the point (edges shared by two faces are emitted once).  A point inside the material
-  /// gets only its global closest point.  Assumes reach below about half the axial gap between turns.
+  /// Calls emit(const SurfacePoint&) once for every distinct local closest point closer than reach (m),
+  /// at most one per feature: for a free point the front face of the turn below and the back face of
+  /// the turn above (for a point beside the thread, radius below the root or beyond the tip, the front
+  /// face above and the back face below, reached around the root or tip edge), and the end face when
+  /// the point sees it; an edge shared by two faces is emitted once.  A point inside the material gets
+  /// only its global closest point (negative distance).  Below z_start (inside the first cover) faces
+  /// seen through the clip are not reported.  Assumes reach below about half the axial gap between
+  /// turns.  Distances of free points are >= 0; normals are unit, from the surface to the point's side.
   template <class Emit>
   void query(const Vec3& p, double reach, Emit&& emit) const {
     SurfacePoint found[3];
