@@ -20,3 +20,33 @@ pressdem_add_test(physics_bed
 ## Two OpenMP threads on a shared two-core machine: spinning waits cost 10x the work, so let idle
 ## threads sleep (the results do not depend on it).
 set_tests_properties(physics_bed PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+## Measurement tests (press_measurements, servo, helicoid sectors; reference paper sections 2.6, 3.2).
+pressdem_add_test(physics_measure_sectors
+  SOURCES measure_sectors.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+
+pressdem_add_test(physics_measure_servo
+  SOURCES measure_servo.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+
+pressdem_add_test(physics_measure_janssen
+  SOURCES measure_janssen.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+
+pressdem_add_test(physics_measure_bookkeeping
+  SOURCES measure_bookkeeping.cpp
+  LABELS physics
+  LIBS pressdem_io)
+target_compile_definitions(physics_measure_bookkeeping PRIVATE PRESSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_tests_properties(physics_measure_bookkeeping PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+## Press-specific physics: single balls on the helicoid (restitution, normal, conveying, power-screw
+## torque), fills, and the filled reference scene with the worm turning.
+pressdem_add_test(physics_press_fill
+  SOURCES press_fill.cpp
+  LABELS physics
+  LIBS pressdem_io)
