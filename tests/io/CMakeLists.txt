@@ -1,0 +1,30 @@
+# Results file (HDF5), XDMF index and the plot script.
+set(PRESSDEM_IO_TEST_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+pressdem_add_test(io_results_file SOURCES results_file_test.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_xdmf SOURCES xdmf_test.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_sample_run SOURCES sample_run.cpp LABELS io LIBS pressdem_io)
+set_tests_properties(io_results_file io_xdmf io_sample_run PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
+set_tests_properties(io_sample_run PROPERTIES FIXTURES_SETUP io_sample_run)
+
+# Debian's interpreter first: python3-matplotlib and python3-h5py (scripts/setup.sh) belong to it.
+find_program(PRESSDEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(PRESSDEM_PYTHON3 python3)
+set(sample ${PRESSDEM_IO_TEST_OUT}/sample_run)
+add_test(NAME io_xdmf_minidom
+         COMMAND ${PRESSDEM_PYTHON3} -c "import sys, xml.dom.minidom\nxml.dom.minidom.parse(sys.argv[1])"
+                 ${sample}/run/particles.xdmf)
+add_test(NAME io_plot_results
+         COMMAND ${PRESSDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_results.py
+                 ${CMAKE_SOURCE_DIR}/scripts/plot_results.py ${sample})
+set_tests_properties(io_xdmf_minidom io_plot_results PROPERTIES FIXTURES_REQUIRED io_sample_run LABELS io)
+
+# ParaView is optional (not installed by scripts/setup.sh): where it is, both its XDMF readers must
+# see the sample run's three snapshots (io_sample_run writes 10, 20, 30 particles at 0, 0.1, 0.2 s).
+find_program(PRESSDEM_PVPYTHON pvpython)
+if(PRESSDEM_PVPYTHON)
+  add_test(NAME io_xdmf_paraview
+           COMMAND ${PRESSDEM_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_xdmf_paraview.py ${sample}/run/particles.xdmf
+                   --times 0 0.1 0.2 --points 10 20 30)
+  set_tests_properties(io_xdmf_paraview PROPERTIES FIXTURES_REQUIRED io_sample_run LABELS io)
+endif()

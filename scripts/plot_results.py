@@ -1,0 +1,241 @@
+#!/usr/bin/python3
+"""Figures of a pressdem run or parameter sweep (PNG, matplotlib Agg backend).
+
+  plot_results.py RESULTS_FOLDER        reads RESULTS_FOLDER/results.h5, writes the figures there
+  plot_results.py --sweep SWEEP_FOLDER  reads SWEEP_FOLDER/summary.csv, writes fig4_*.png there
+
+Run figures (numbers as in the reference paper):
+  fig3_cover_pressure.png      cover pressure vs time, one line per /timeseries/cover_pressure_*
+  fig5_casing_pressure.png     /casing_pressure per axial bin: mean over windows, +-1 std band
+  fig6_heat_rate.png           /heat_rate per axial bin, the same way
+  fig7_helicoid_pressure.png   /helicoid/pressure per sector: mean over windows, +-1 std bars
+  fig8_helicoid_heat_flux.png  /helicoid/heat_flux per sector, the same way
+  energy_terms.png             the energy ledger's time series vs time
+A figure whose data the file lacks is skipped (and said so). Layout of results.h5: docs/outputs.md.
+Sweep figure: fig4_cover_pressure_vs_<key>.png, mean cover pressure (+-1 std) vs the swept value,
+one figure per swept key.
+"""
+import argparse
+import csv
+import os
+import re
+import sys
+
+try:
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as error:
+    sys.exit(f"plot_results.py: {sys.executable} cannot import {error.name}: "
+             "install python3-matplotlib and python3-h5py (scripts/setup.sh does)")
+
+ENERGY_TERMS = ["kinetic_translation", "kinetic_rotation", "spring", "gravity_work", "wall_work",
+                "slip", "damping", "residual"]
+
+# Larger display units, tried in order: (factor, name).
+DISPLAY_UNITS = {"Pa": [(1e6, "MPa"), (1e3, "kPa")], "W": [(1e3, "kW")], "W/m^2": [(1e3, "kW/m^2")]}
+
+
+def unit_of(dataset):
+    unit = dataset.attrs.get("unit", b"")
+    return unit.decode() if isinstance(unit, bytes) else str(unit)
+
+
+def display_unit(values, unit):
+    """(factor, name) of a readable unit for values given in unit: values / factor are in name."""
+    finite = np.abs(np.asarray(values, dtype=float))
+    finite = finite[np.isfinite(finite)]
+    largest = float(finite.max()) if finite.size else 0.0
+    for factor, name in DISPLAY_UNITS.get(unit, []):
+        if largest >= factor:
+            return factor, name
+    return 1.0, unit
+
+
+def save(fig, folder, name, written):
+    path = os.path.join(folder, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    written.append(path)
+
+
+def window_rows(h5, path):
+    """The [window, bin] dataset at path, or None when absent or empty."""
+    if path not in h5 or h5[path].ndim != 2 or h5[path].shape[0] == 0:
+        return None
+    return h5[path]
+
+
+def mean_std(rows):
+    """Mean and sample standard deviation over windows (axis 0), as the press measurements compute."""
+    data = np.asarray(rows, dtype=float)
+    std = data.std(axis=0, ddof=1) if data.shape[0] > 1 else np.zeros(data.shape[1])
+    return data.mean(axis=0), std
+
+
+def cover_pressure(h5, folder, written):
+    series = h5.get("timeseries")
+    names = sorted(n for n in series if n.startswith("cover_pressure_")) if series is not None else []
+    if series is None or "time" not in series or not names:
+        return "no /timeseries/time or /timeseries/cover_pressure_*"
+    time = series["time"][()]
+    factor, unit = display_unit(np.concatenate([series[n][()] for n in names]), unit_of(series[names[0]]))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name in names:
+        ax.plot(time, series[name][()] / factor, label=name[len("cover_pressure_"):])
+    ax.set_xlabel(f"time ({unit_of(series['time'])})")
+    ax.set_ylabel(f"cover pressure ({unit})")
+    ax.set_title("Cover pressure")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    save(fig, folder, "fig3_cover_pressure.png", written)
+    return None
+
+
+def axial_profile(h5, folder, written, path, file_name, quantity):
+    rows = window_rows(h5, path)
+    if rows is None:
+        return f"no {path}"
+    mean, std = mean_std(rows[()])
+    factor, unit = display_unit(mean, unit_of(rows))
+    mean, std = mean / factor, std / factor
+    edges = h5["bin_edges"][()] if "bin_edges" in h5 else None
+    if edges is not None and len(edges) == len(mean) + 1:
+        x = 0.5 * (edges[:-1] + edges[1:]) * 1e3
+        x_label = "axial position of the bin centre (mm)"
+    else:
+        x = np.arange(1, len(mean) + 1)
+        x_label = "axial bin"
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.fill_between(x, mean - std, mean + std, alpha=0.3, label="±1 std")
+    ax.plot(x, mean, marker="o", label=f"mean over {rows.shape[0]} windows")
+    ax.set_xlabel(x_label)
+    ax.set_ylabel(f"{quantity} ({unit})")
+    ax.set_title(f"{quantity.capitalize()} per axial bin")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    save(fig, folder, file_name, written)
+    return None
+
+
+def sector_profile(h5, folder, written, path, file_name, quantity):
+    rows = window_rows(h5, path)
+    if rows is None:
+        return f"no {path}"
+    mean, std = mean_std(rows[()])
+    factor, unit = display_unit(mean, unit_of(rows))
+    mean, std = mean / factor, std / factor
+    sectors = np.arange(1, len(mean) + 1)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.bar(sectors, mean, yerr=std, capsize=3, label=f"mean over {rows.shape[0]} windows, ±1 std")
+    ax.set_xticks(sectors)
+    ax.set_xlabel("helicoid sector")
+    ax.set_ylabel(f"{quantity} ({unit})")
+    ax.set_title(f"{quantity.capitalize()} on the helicoid sectors")
+    ax.legend()
+    ax.grid(alpha=0.3, axis="y")
+    save(fig, folder, file_name, written)
+    return None
+
+
+def energy_terms(h5, folder, written):
+    series = h5.get("timeseries")
+    names = [n for n in ENERGY_TERMS if series is not None and n in series]
+    if series is None or "time" not in series or not names:
+        return "no /timeseries/time or energy terms"
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for name in names:
+        ax.plot(series["time"][()], series[name][()], label=name)
+    ax.set_xlabel(f"time ({unit_of(series['time'])})")
+    ax.set_ylabel(f"energy ({unit_of(series[names[0]])})")
+    ax.set_title("Energy terms")
+    ax.legend(fontsize="small", ncol=2)
+    ax.grid(alpha=0.3)
+    save(fig, folder, "energy_terms.png", written)
+    return None
+
+
+def plot_run(folder):
+    path = os.path.join(folder, "results.h5")
+    if not os.path.isfile(path):
+        sys.exit(f"plot_results.py: no results file {path}")
+    written, skipped = [], []
+    with h5py.File(path, "r") as h5:
+        figures = [
+            ("fig3_cover_pressure.png", lambda: cover_pressure(h5, folder, written)),
+            ("fig5_casing_pressure.png", lambda: axial_profile(h5, folder, written, "/casing_pressure",
+                                                               "fig5_casing_pressure.png", "casing pressure")),
+            ("fig6_heat_rate.png", lambda: axial_profile(h5, folder, written, "/heat_rate",
+                                                         "fig6_heat_rate.png", "heat rate")),
+            ("fig7_helicoid_pressure.png", lambda: sector_profile(h5, folder, written, "/helicoid/pressure",
+                                                                  "fig7_helicoid_pressure.png", "pressure")),
+            ("fig8_helicoid_heat_flux.png", lambda: sector_profile(h5, folder, written, "/helicoid/heat_flux",
+                                                                   "fig8_helicoid_heat_flux.png", "heat flux")),
+            ("energy_terms.png", lambda: energy_terms(h5, folder, written)),
+        ]
+        for name, plot in figures:
+            reason = plot()
+            if reason:
+                skipped.append(f"{name} ({reason})")
+    for path in written:
+        print(f"wrote {path}")
+    for entry in skipped:
+        print(f"skipped {entry}")
+
+
+def as_number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def plot_sweep(folder):
+    path = os.path.join(folder, "summary.csv")
+    if not os.path.isfile(path):
+        sys.exit(f"plot_results.py: no sweep summary {path}")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    needed = {"case", "key", "value", "mean_cover_pressure_Pa"}
+    if not rows or not needed <= set(rows[0]):
+        sys.exit(f"plot_results.py: {path} needs the columns {', '.join(sorted(needed))} and one row per case")
+    for key in dict.fromkeys(r["key"] for r in rows):
+        cases = [r for r in rows if r["key"] == key]
+        numeric = all(as_number(r["value"]) is not None for r in cases)
+        if numeric:
+            cases.sort(key=lambda r: as_number(r["value"]))
+        x = [as_number(r["value"]) for r in cases] if numeric else np.arange(len(cases))
+        mean = np.array([float(r["mean_cover_pressure_Pa"]) for r in cases])
+        std = np.array([float(r.get("std_cover_pressure_Pa") or 0.0) for r in cases])
+        factor, unit = display_unit(mean, "Pa")
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.errorbar(x, mean / factor, yerr=std / factor, marker="o", capsize=3)
+        if not numeric:
+            ax.set_xticks(x)
+            ax.set_xticklabels([r["value"] for r in cases], rotation=30, ha="right")
+        ax.set_xlabel(key)
+        ax.set_ylabel(f"mean cover pressure ({unit})")
+        ax.set_title(f"Cover pressure vs {key}")
+        ax.grid(alpha=0.3)
+        written = []
+        save(fig, folder, f"fig4_cover_pressure_vs_{re.sub(r'[^A-Za-z0-9_.-]', '_', key)}.png", written)
+        print(f"wrote {written[0]}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("folder", help="run folder holding results.h5, or with --sweep the sweep folder")
+    parser.add_argument("--sweep", action="store_true", help="plot SWEEP_FOLDER/summary.csv")
+    args = parser.parse_args()
+    if args.sweep:
+        plot_sweep(args.folder)
+    else:
+        plot_run(args.folder)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,59 @@
+"""ctest io_plot_results: runs scripts/plot_results.py on the sample folders io_sample_run writes and
+checks which PNG files come out.
+
+Usage: check_plot_results.py PLOT_SCRIPT SAMPLE_FOLDER
+"""
+import os
+import subprocess
+import sys
+
+try:
+    import h5py  # noqa: F401  (the plot script needs both)
+    import matplotlib  # noqa: F401
+except ImportError as error:
+    sys.exit(f"io_plot_results: {sys.executable} cannot import {error.name}: "
+             "install python3-matplotlib and python3-h5py (scripts/setup.sh does)")
+
+script, sample = sys.argv[1], sys.argv[2]
+RUN_FIGURES = {"fig3_cover_pressure.png", "fig5_casing_pressure.png", "fig6_heat_rate.png",
+               "fig7_helicoid_pressure.png", "fig8_helicoid_heat_flux.png", "energy_terms.png"}
+failures = []
+
+
+def plot(*args):
+    result = subprocess.run([sys.executable, script, *args], capture_output=True, text=True)
+    print(result.stdout, result.stderr, sep="")
+    return result
+
+
+def check_figures(folder, expected):
+    for name in os.listdir(folder):
+        if name.endswith(".png"):
+            os.remove(os.path.join(folder, name))
+    if plot(folder).returncode != 0:
+        failures.append(f"plot_results.py {folder} failed")
+        return
+    found = {n for n in os.listdir(folder) if n.endswith(".png")}
+    if found != expected:
+        failures.append(f"{folder}: wrote {sorted(found)}, expected {sorted(expected)}")
+    for name in found:
+        with open(os.path.join(folder, name), "rb") as f:
+            if f.read(8) != b"\x89PNG\r\n\x1a\n":
+                failures.append(f"{folder}/{name} is not a PNG file")
+
+
+check_figures(os.path.join(sample, "run"), RUN_FIGURES)
+check_figures(os.path.join(sample, "partial"), {"fig3_cover_pressure.png"})
+
+sweep = os.path.join(sample, "sweep")
+if plot("--sweep", sweep).returncode != 0 or not os.path.isfile(
+        os.path.join(sweep, "fig4_cover_pressure_vs_friction.png")):
+    failures.append("the sweep figure fig4_cover_pressure_vs_friction.png was not written")
+
+missing = plot(os.path.join(sample, "no_such_folder"))
+if missing.returncode == 0 or "results.h5" not in missing.stderr:
+    failures.append("a folder without results.h5 must fail naming it")
+
+for failure in failures:
+    print(f"FAIL: {failure}")
+sys.exit(1 if failures else 0)
