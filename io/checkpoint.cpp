@@ -173,6 +173,7 @@ void write_checkpoint(const std::string& path, const RunState& state) {
   w.pods(s.previous_wall_power);
   w.pod(s.ledger);
   w.pod(s.previous_damping_power_forward);
+  w.pod(s.previous_wall_dashpot_power);
   w.pod(s.gravity_potential0);
   w.pod(s.step);
   w.pod(s.time);
@@ -251,6 +252,7 @@ RunState read_checkpoint(const std::string& path) {
   s.previous_wall_power = r.pods<double>();
   s.ledger = r.pod<EnergyLedger>();
   s.previous_damping_power_forward = r.pod<double>();
+  s.previous_wall_dashpot_power = r.pod<double>();
   s.gravity_potential0 = r.pod<double>();
   s.step = r.pod<std::uint64_t>();
   s.time = r.pod<double>();

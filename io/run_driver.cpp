@@ -140,6 +140,8 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
     for (std::size_t k = 0; k < servos.servos.size(); ++k) servos.servos[k].restore(state.servos[k]);
     measurements.restore(state.window, state.windows);
     out = std::make_unique<ResultsFile>(ResultsFile::open_append(h5_path));
+    // A run killed after its checkpoint recorded steps the continued run will record again.
+    out->truncate_after(static_cast<std::int64_t>(sim.step_count()));
   } else {
     sim.initialise();
     measurements.start(sim);

@@ -22,7 +22,7 @@ struct ContactResult {
   double slip_energy = 0.0;      ///< Coulomb slip work of this step (J), the frictional heat; it is the
                                  ///< trapezoidal work of the step minus the stored-energy change, > 0 except
                                  ///< for reversals larger than twice the elastic limit within one step
-  double damping_energy = 0.0;   ///< dashpot work of this step (J), >= 0
+  Vec3 dashpot_force = Vec3::Zero();  ///< the dashpot part of `force` (N); the simulation books its work
   double stored_energy = 0.0;    ///< elastic energy in the normal and tangential springs (J)
   bool sliding = false;          ///< the Coulomb cap was active
 };
@@ -55,7 +55,7 @@ struct LinearContactLaw {
       fn -= cn * vn;
     }
     if (!allow_pulling) fn = std::max(fn, 0.0);
-    r.damping_energy += -(fn - spring_n) * vn * dt;
+    Vec3 dashpot = (fn - spring_n) * n;
 
     // Rotate the history into the current tangent plane, keeping its length (objectivity).
     const double old_len2 = shear.squaredNorm();
@@ -82,8 +82,9 @@ struct LinearContactLaw {
       r.sliding = true;
     } else {
       ft = fs - ct * vt;
-      r.damping_energy += ct * vt.squaredNorm() * dt;
+      dashpot -= ct * vt;
     }
+    r.dashpot_force = dashpot;
     r.normal_force = fn;
     r.force = fn * n + ft;
     r.stored_energy = 0.5 * kn * c.overlap * c.overlap + fs.squaredNorm() / (2.0 * ks);

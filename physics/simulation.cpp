@@ -35,6 +35,8 @@ std::string format_vec(const Vec3& x) {
 struct BlockSums {
   double spring = 0, slip = 0, damping = 0;
   double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
+  double guard_kinetic = 0;      ///< time-centred kinetic energy without gravity's acceleration
+  double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
   double overlap = 0;
   std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
   int overlap_wall = -1;
@@ -150,11 +152,13 @@ void Simulation::update_wall_candidates() {
   const std::size_t n = particles_.size();
   wall_candidates_.assign(n, 0u);
   const double skin = neighbours_.skin();
+  std::vector<FrozenPose> poses;
+  for (const Wall& w : walls_) poses.push_back(w.motion.frozen());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t mask = 0;
     for (std::size_t w = 0; w < walls_.size(); ++w)
-      if (walls_[w].signed_distance(particles_.position[i]) < particles_.radius[i] + skin) mask |= 1u << w;
+      if (walls_[w].signed_distance(poses[w], particles_.position[i]) < particles_.radius[i] + skin) mask |= 1u << w;
     wall_candidates_[i] = mask;
   }
 }
@@ -168,8 +172,15 @@ void Simulation::compute_wall_contacts() {
   std::vector<BlockSums> sums(blocks);
   std::vector<WallLoad> loads(blocks * nw);
   const LinearContactLaw& law = config_.wall_contact;
+  const bool viscous = law.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
+  if (viscous) {
+    dashpot_force_.resize(n);
+    dashpot_torque_.resize(n);
+  }
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
   if (observer) observer->begin_step(omp_get_max_threads());
+  poses_.clear();
+  for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -178,7 +189,7 @@ void Simulation::compute_wall_contacts() {
     WallLoad* block_loads = loads.data() + b * nw;
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
-      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fd = Vec3::Zero(), td = Vec3::Zero();
       std::uint32_t mask = wall_candidates_[i];
       WallHistory& history = p.wall_history[i];
       unsigned touched = 0;
@@ -186,7 +197,8 @@ void Simulation::compute_wall_contacts() {
       while (mask) {
         const int w = std::countr_zero(mask);
         mask &= mask - 1;
-        walls_[w].query(p.position[i], r, [&](const SurfacePoint& sp) {
+        const FrozenPose& pose = poses_[w];
+        walls_[w].query(pose, p.position[i], r, [&](const SurfacePoint& sp) {
           const double overlap = r - sp.distance;
           const std::int32_t key = w * 8 + sp.feature;
           int slot = -1, free_slot = -1;
@@ -204,20 +216,24 @@ void Simulation::compute_wall_contacts() {
           if (slot >= 0) touched |= 1u << slot;
           const Vec3& nrm = sp.normal;
           const double arm = r - 0.5 * overlap;
-          const Vec3 wall_velocity = walls_[w].motion.velocity_at(sp.point);
+          const Vec3 wall_velocity = pose.velocity_at(sp.point);
           const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
           const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
           f += res.force;
           tq += (-arm * nrm).cross(res.force);
           WallLoad& load = block_loads[w];
           load.force -= res.force;
-          load.torque += (sp.point - walls_[w].motion.offset).cross(-res.force);
+          load.torque += (sp.point - pose.offset).cross(-res.force);
           load.normal_force += res.normal_force;
           load.power += res.force.dot(wall_velocity);
           ++load.contacts;
           s.spring += res.stored_energy;
           s.slip += res.slip_energy;
-          s.damping += res.damping_energy;
+          if (viscous) {
+            fd += res.dashpot_force;
+            td += (-arm * nrm).cross(res.dashpot_force);
+            s.wall_dashpot_power += res.dashpot_force.dot(wall_velocity);
+          }
           if (overlap / r > s.overlap) {
             s.overlap = overlap / r;
             s.overlap_a = p.id[i];
@@ -236,6 +252,10 @@ void Simulation::compute_wall_contacts() {
         }
       p.force[i] = f;
       p.torque[i] = tq;
+      if (viscous) {
+        dashpot_force_[i] = fd;
+        dashpot_torque_[i] = td;
+      }
     }
     sums[b] = s;
   }
@@ -248,6 +268,7 @@ void Simulation::compute_wall_contacts() {
   wall_spring_energy_ = 0.0;
   step_slip_ = 0.0;
   step_damping_ = 0.0;
+  wall_dashpot_power_ = 0.0;
   max_overlap_ = OverlapRecord{};
   for (std::size_t b = 0; b < blocks; ++b) {
     for (std::size_t w = 0; w < nw; ++w) {
@@ -261,7 +282,7 @@ void Simulation::compute_wall_contacts() {
     }
     wall_spring_energy_ += sums[b].spring;
     step_slip_ += sums[b].slip;
-    step_damping_ += sums[b].damping;
+    wall_dashpot_power_ += sums[b].wall_dashpot_power;
     if (sums[b].overlap > max_overlap_.fraction)
       max_overlap_ = {sums[b].overlap, sums[b].overlap_a, sums[b].overlap_b, sums[b].overlap_wall};
   }
@@ -275,6 +296,11 @@ void Simulation::compute_pair_contacts() {
   pair_force_.resize(entries);
   pair_torque_.resize(entries);
   pair_arm_ratio_.resize(entries);
+  const bool viscous = config_.particle_contact.viscous_ratio > 0.0 || config_.wall_contact.viscous_ratio > 0.0;
+  if (viscous) {
+    pair_dashpot_force_.resize(entries);
+    pair_dashpot_torque_.resize(entries);
+  }
   const std::size_t blocks = block_count(n);
   std::vector<BlockSums> sums(blocks);
   const double dt = initialised_ ? config_.dt : 0.0;
@@ -299,6 +325,10 @@ void Simulation::compute_pair_contacts() {
           pair_force_[e].setZero();
           pair_torque_[e].setZero();
           pair_arm_ratio_[e] = 0.0;
+          if (viscous) {
+            pair_dashpot_force_[e].setZero();
+            pair_dashpot_torque_[e].setZero();
+          }
           continue;
         }
         const double dist = std::sqrt(dist2);
@@ -312,9 +342,12 @@ void Simulation::compute_pair_contacts() {
         pair_force_[e] = res.force;
         pair_torque_[e] = (-arm_i * nrm).cross(res.force);
         pair_arm_ratio_[e] = arm_j / arm_i;
+        if (viscous) {
+          pair_dashpot_force_[e] = res.dashpot_force;
+          pair_dashpot_torque_[e] = (-arm_i * nrm).cross(res.dashpot_force);
+        }
         s.spring += res.stored_energy;
         s.slip += res.slip_energy;
-        s.damping += res.damping_energy;
         const double fraction = overlap / std::min(ri, p.radius[j]);
         if (fraction > s.overlap) {
           s.overlap = fraction;
@@ -333,7 +366,6 @@ void Simulation::compute_pair_contacts() {
   for (std::size_t b = 0; b < blocks; ++b) {
     pair_spring_energy_ += sums[b].spring;
     step_slip_ += sums[b].slip;
-    step_damping_ += sums[b].damping;
     if (sums[b].overlap > max_overlap_.fraction)
       max_overlap_ = {sums[b].overlap, sums[b].overlap_a, sums[b].overlap_b, -1};
   }
@@ -348,6 +380,7 @@ void Simulation::gather_and_finish(bool kick) {
   const double dt = config_.dt;
   const double alpha = config_.damping == DampingModel::local ? config_.local_damping : 0.0;
   const Vec3 g = config_.gravity;
+  const bool viscous = !dashpot_force_.empty();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -365,11 +398,28 @@ void Simulation::gather_and_finish(bool kick) {
         f -= pair_force_[e];
         tq += pair_arm_ratio_[e] * pair_torque_[e];
       }
+      // Damping forces (local, or the contacts' dashpots) do work 1/2 (F_n + F_n+1).dx over a step:
+      // the back half with v(n+1/2) now, the forward half with v(n+3/2) = v(n+1/2) + dt a_n.
+      Vec3 fd = Vec3::Zero(), md = Vec3::Zero();
       if (alpha > 0.0) {
-        const Vec3 fd = local_damping(f, p.velocity[i], alpha);
-        const Vec3 md = local_damping(tq, p.omega[i], alpha);
+        fd = local_damping(f, p.velocity[i], alpha);
+        md = local_damping(tq, p.omega[i], alpha);
         f += fd;
         tq += md;
+      } else if (viscous) {
+        fd = dashpot_force_[i];
+        md = dashpot_torque_[i];
+        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
+          fd += pair_dashpot_force_[e];
+          md += pair_dashpot_torque_[e];
+        }
+        for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+          const std::uint32_t e = nl.reverse_entry[k];
+          fd -= pair_dashpot_force_[e];
+          md += pair_arm_ratio_[e] * pair_dashpot_torque_[e];
+        }
+      }
+      if (alpha > 0.0 || viscous) {
         s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);
         s.damp_forward += fd.dot(p.velocity[i] + dt * p.inv_mass[i] * f) +
                           md.dot(p.omega[i] + dt * p.inv_inertia[i] * tq);
@@ -384,6 +434,8 @@ void Simulation::gather_and_finish(bool kick) {
       const Vec3 alpha_rot = p.inv_inertia[i] * tq;
       s.kinetic_t += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - 0.25 * dt * dt * a.squaredNorm());
       s.kinetic_r += 0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - 0.25 * dt * dt * alpha_rot.squaredNorm());
+      s.guard_kinetic += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - 0.25 * dt * dt * (a - g).squaredNorm()) +
+                         0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - 0.25 * dt * dt * alpha_rot.squaredNorm());
       s.potential -= p.mass[i] * g.dot(p.position[i]);
       if (s.nonfinite == UINT32_MAX && !(p.position[i].allFinite() && p.velocity[i].allFinite() &&
                                           p.omega[i].allFinite() && f.allFinite()))
@@ -398,21 +450,30 @@ void Simulation::gather_and_finish(bool kick) {
     total.potential += sums[b].potential;
     total.damp_back += sums[b].damp_back;
     total.damp_forward += sums[b].damp_forward;
+    total.guard_kinetic += sums[b].guard_kinetic;
     if (total.nonfinite == UINT32_MAX) total.nonfinite = sums[b].nonfinite;
   }
   ledger_.kinetic_translation = total.kinetic_t;
   ledger_.kinetic_rotation = total.kinetic_r;
   if (!initialised_) gravity_potential0_ = total.potential;
   ledger_.gravity_work = gravity_potential0_ - total.potential;
-  if (initialised_) step_damping_ -= 0.5 * dt * (previous_damping_power_forward_ + total.damp_back);
+  if (initialised_) {
+    step_damping_ -= 0.5 * dt * (previous_damping_power_forward_ + total.damp_back);
+    step_damping_ += 0.5 * dt * (previous_wall_dashpot_power_ + wall_dashpot_power_);
+  }
   previous_damping_power_forward_ = total.damp_forward;
+  previous_wall_dashpot_power_ = wall_dashpot_power_;
+  guard_kinetic_ = total.guard_kinetic;
   nonfinite_id_ = total.nonfinite;
 }
 
 void Simulation::trip(const std::string& what) {
   std::ostringstream msg;
-  msg << "step " << step_ << " (t = " << time_ << " s): " << what << "; dt = " << config_.dt
-      << " s, dt_crit = " << critical_dt_ << " s, suggested dt <= " << 0.2 * critical_dt_ << " s (0.2 dt_crit)";
+  msg << "step " << step_ << " (t = " << time_ << " s): " << what << "; dt = " << config_.dt << " s";
+  if (std::isfinite(critical_dt_))
+    msg << ", dt_crit = " << critical_dt_ << " s, suggested dt <= " << 0.2 * critical_dt_ << " s (0.2 dt_crit)";
+  else
+    msg << ", suggested dt <= " << 0.5 * config_.dt << " s";
   if (config_.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
   if (!warned_) std::fprintf(stderr, "warning: %s\n", msg.str().c_str());
   warned_ = true;
@@ -437,11 +498,13 @@ void Simulation::check_guards() {
          std::to_string(max_overlap_.a) + " at " + format_vec(xa) + " and " + other +
          " exceeds guards.max_overlap_fraction = " + std::to_string(g.max_overlap_fraction));
   }
-  // The time-centred mechanical energy is positive definite exactly while every contact mode obeys
-  // omega dt < 2; a negative value means the step is above the stability limit.
-  if (ledger_.mechanical() < -1e-9 * ledger_.scale) {
+  // The time-centred mechanical energy (without gravity's uniform acceleration, which no step
+  // size destabilises) is positive definite while every contact mode obeys omega dt < 2; a
+  // negative value means the step is above the stability limit.
+  if (guard_kinetic_ + ledger_.spring < -1e-9 * ledger_.scale) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.4g J", ledger_.mechanical());
+    std::snprintf(buf, sizeof buf, "%.4g J", guard_kinetic_ + ledger_.spring);
     trip("time-centred mechanical energy went negative (" + std::string(buf) +
          "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
   }
@@ -472,6 +535,7 @@ SimulationState Simulation::save_state() const {
   s.previous_wall_power = previous_wall_power_;
   s.ledger = ledger_;
   s.previous_damping_power_forward = previous_damping_power_forward_;
+  s.previous_wall_dashpot_power = previous_wall_dashpot_power_;
   s.gravity_potential0 = gravity_potential0_;
   s.step = step_;
   s.time = time_;
@@ -509,6 +573,7 @@ void Simulation::restore_state(const SimulationState& s) {
   previous_wall_power_ = s.previous_wall_power;
   ledger_ = s.ledger;
   previous_damping_power_forward_ = s.previous_damping_power_forward;
+  previous_wall_dashpot_power_ = s.previous_wall_dashpot_power;
   gravity_potential0_ = s.gravity_potential0;
   step_ = s.step;
   time_ = s.time;

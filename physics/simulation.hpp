@@ -46,6 +46,7 @@ struct SimulationState {
   std::vector<double> previous_wall_power; ///< W, per wall
   EnergyLedger ledger;
   double previous_damping_power_forward = 0.0;
+  double previous_wall_dashpot_power = 0.0;
   double gravity_potential0 = 0.0;
   std::uint64_t step = 0;
   double time = 0.0;
@@ -115,6 +116,7 @@ class Simulation {
   std::vector<Wall> walls_;
   std::vector<WallLoad> wall_loads_;
   std::vector<RigidMotion> wall_pose_at_build_;
+  std::vector<FrozenPose> poses_;               ///< wall poses of the current step
   NeighbourList neighbours_;
   EnergyLedger ledger_;
   ContactObserver* observer_ = nullptr;
@@ -124,12 +126,18 @@ class Simulation {
   std::vector<Vec3> pair_force_;                ///< per list entry: force on the row particle (N)
   std::vector<Vec3> pair_torque_;               ///< per list entry: torque on the row particle (N m)
   std::vector<double> pair_arm_ratio_;          ///< per entry: a_j / a_i, torque on partner = ratio * torque
+  std::vector<Vec3> pair_dashpot_force_;        ///< per entry, viscous model only: dashpot part of the force (N)
+  std::vector<Vec3> pair_dashpot_torque_;       ///< per entry, viscous model only: its torque on the row particle
+  std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: wall dashpots' force (N)
+  std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
 
   double critical_dt_ = 0.0;
   double pair_spring_energy_ = 0.0, wall_spring_energy_ = 0.0;
   double step_slip_ = 0.0, step_damping_ = 0.0;
   std::vector<double> previous_wall_power_;    ///< per wall, of the previous step (W)
   double previous_damping_power_forward_ = 0.0;
+  double wall_dashpot_power_ = 0.0, previous_wall_dashpot_power_ = 0.0;
+  double guard_kinetic_ = 0.0;
   double gravity_potential0_ = 0.0;
   OverlapRecord max_overlap_;
   std::uint32_t nonfinite_id_ = UINT32_MAX;
