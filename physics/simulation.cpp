@@ -293,9 +293,7 @@ void Simulation::compute_pair_contacts() {
   auto& nl = neighbours_;
   const std::size_t n = p.size();
   const std::size_t entries = nl.pair_count();
-  pair_force_.resize(entries);
-  pair_torque_.resize(entries);
-  pair_arm_ratio_.resize(entries);
+  pair_terms_.resize(entries);
   const bool viscous = config_.particle_contact.viscous_ratio > 0.0 || config_.wall_contact.viscous_ratio > 0.0;
   if (viscous) {
     pair_dashpot_force_.resize(entries);
@@ -322,9 +320,7 @@ void Simulation::compute_pair_contacts() {
         const double dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
           nl.shear[e].setZero();
-          pair_force_[e].setZero();
-          pair_torque_[e].setZero();
-          pair_arm_ratio_[e] = 0.0;
+          pair_terms_[e] = PairTerm{};
           if (viscous) {
             pair_dashpot_force_[e].setZero();
             pair_dashpot_torque_[e].setZero();
@@ -339,9 +335,7 @@ void Simulation::compute_pair_contacts() {
         const Vec3 vrel = p.velocity[i] - p.velocity[j] - (arm_i * p.omega[i] + arm_j * p.omega[j]).cross(nrm);
         const double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
         const ContactResult res = law.evaluate({nrm, overlap, vrel, meff}, nl.shear[e], dt);
-        pair_force_[e] = res.force;
-        pair_torque_[e] = (-arm_i * nrm).cross(res.force);
-        pair_arm_ratio_[e] = arm_j / arm_i;
+        pair_terms_[e] = {res.force, (-arm_i * nrm).cross(res.force), arm_j / arm_i};
         if (viscous) {
           pair_dashpot_force_[e] = res.dashpot_force;
           pair_dashpot_torque_[e] = (-arm_i * nrm).cross(res.dashpot_force);
@@ -390,13 +384,13 @@ void Simulation::gather_and_finish(bool kick) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
-        f += pair_force_[e];
-        tq += pair_torque_[e];
+        f += pair_terms_[e].force;
+        tq += pair_terms_[e].torque;
       }
       for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-        const std::uint32_t e = nl.reverse_entry[k];
-        f -= pair_force_[e];
-        tq += pair_arm_ratio_[e] * pair_torque_[e];
+        const PairTerm& t = pair_terms_[nl.reverse_entry[k]];
+        f -= t.force;
+        tq += t.arm_ratio * t.torque;
       }
       // Damping forces (local, or the contacts' dashpots) do work 1/2 (F_n + F_n+1).dx over a step:
       // the back half with v(n+1/2) now, the forward half with v(n+3/2) = v(n+1/2) + dt a_n.
@@ -416,7 +410,7 @@ void Simulation::gather_and_finish(bool kick) {
         for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
           const std::uint32_t e = nl.reverse_entry[k];
           fd -= pair_dashpot_force_[e];
-          md += pair_arm_ratio_[e] * pair_dashpot_torque_[e];
+          md += pair_terms_[e].arm_ratio * pair_dashpot_torque_[e];
         }
       }
       if (alpha > 0.0 || viscous) {

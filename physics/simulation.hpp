@@ -123,9 +123,13 @@ class Simulation {
   WallController* controller_ = nullptr;
 
   std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
-  std::vector<Vec3> pair_force_;                ///< per list entry: force on the row particle (N)
-  std::vector<Vec3> pair_torque_;               ///< per list entry: torque on the row particle (N m)
-  std::vector<double> pair_arm_ratio_;          ///< per entry: a_j / a_i, torque on partner = ratio * torque
+  /// What one neighbour-list entry contributes to its two particles in the current step.
+  struct PairTerm {
+    Vec3 force = Vec3::Zero();   ///< on the row particle (N); the partner gets -force
+    Vec3 torque = Vec3::Zero();  ///< on the row particle (N m); the partner gets arm_ratio * torque
+    double arm_ratio = 0.0;      ///< a_j / a_i, lever arms from the centres to the contact point
+  };
+  std::vector<PairTerm> pair_terms_;
   std::vector<Vec3> pair_dashpot_force_;        ///< per entry, viscous model only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per entry, viscous model only: its torque on the row particle
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: wall dashpots' force (N)
