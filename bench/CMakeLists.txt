@@ -5,3 +5,6 @@ target_link_libraries(bed_throughput PRIVATE pressdem_physics)
 
 add_executable(micro_benchmarks micro_benchmarks.cpp)
 target_link_libraries(micro_benchmarks PRIVATE pressdem_physics benchmark::benchmark)
+
+add_executable(press_throughput press_throughput.cpp)
+target_link_libraries(press_throughput PRIVATE pressdem_io)

@@ -99,11 +99,21 @@ void Simulation::run(std::uint64_t steps) {
 void Simulation::step() {
   if (!initialised_) initialise();
   const double dt = config_.dt;
+  double t0 = omp_get_wtime();
+  auto lap = [&](double& phase) {
+    const double t1 = omp_get_wtime();
+    phase += t1 - t0;
+    t0 = t1;
+  };
   kick_and_drift();
   for (Wall& w : walls_) w.motion.advance(dt);
+  lap(phase_times_.integration);
   maintain_neighbours();
+  lap(phase_times_.neighbours);
   compute_wall_contacts();
+  lap(phase_times_.wall_contacts);
   compute_pair_contacts();
+  lap(phase_times_.pair_contacts);
   gather_and_finish(true);
 
   for (std::size_t k = 0; k < walls_.size(); ++k) {
@@ -118,7 +128,9 @@ void Simulation::step() {
   ledger_.update_scale();
   ++step_;
   time_ += dt;
+  lap(phase_times_.integration);
   if (observer_) observer_->end_step(dt);
+  lap(phase_times_.measurements);
   check_guards();
   if (controller_) controller_->update(walls_, wall_loads_, dt);
 }

@@ -31,6 +31,15 @@ struct WallLoad {
   int contacts = 0;
 };
 
+/// Wall-clock seconds spent in each phase of the step since the start (for the cost split).
+struct PhaseTimes {
+  double neighbours = 0.0;     ///< list upkeep and rebuilds, wall candidates, re-sorting
+  double wall_contacts = 0.0;
+  double pair_contacts = 0.0;
+  double integration = 0.0;    ///< kick, drift, gather, damping, ledger terms
+  double measurements = 0.0;   ///< the observer's end of step
+};
+
 /// Tangential history of one particle pair, by ids: shear of a relative to b (m).
 struct PairHistoryRecord {
   std::uint32_t id_a = 0, id_b = 0;
@@ -83,6 +92,7 @@ class Simulation {
   double time() const noexcept { return time_; }
   /// Critical time step of this scene (s), see critical_time_step().
   double critical_dt() const noexcept { return critical_dt_; }
+  const PhaseTimes& phase_times() const noexcept { return phase_times_; }
   /// Largest overlap / smaller radius of the last step (-).
   double max_overlap_fraction() const noexcept { return max_overlap_.fraction; }
 
@@ -144,6 +154,7 @@ class Simulation {
   double guard_kinetic_ = 0.0;
   double gravity_potential0_ = 0.0;
   OverlapRecord max_overlap_;
+  PhaseTimes phase_times_;
   std::uint32_t nonfinite_id_ = UINT32_MAX;
   bool initialised_ = false;
   std::uint64_t step_ = 0;

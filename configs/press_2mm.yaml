@@ -1,0 +1,62 @@
+# Benchmark scene: the OKB-1 main scene (configs/okb1_main.yaml) filled with 2 mm balls
+# (rapeseed size, about 5e4 balls) instead of 7 mm, at the LIGGGHTS peer run's dt = 1e-5 s.
+# Used by bench/press_throughput; units SI.
+# Units: SI (m, s, kg, N, Pa, rad/s); worm thickness angles in degrees.
+name: press_2mm
+material:
+  density: 500              # kg/m^3 (Table 1)
+  normal_stiffness: 2000    # N/m, ball-ball and wall-ball (Table 1)
+  shear_stiffness: 2000     # N/m (Table 1)
+  friction: 0.1             # global friction coefficient (Table 1)
+damping:
+  model: local              # Cundall/PFC local damping
+  coefficient: 0.14         # Table 1
+gravity: [0, -9.81, 0]      # m/s^2, the press axis (z) lies horizontal
+walls:
+  - {name: casing, type: casing, radius: 0.030, z_min: 0.0, z_max: 0.500}
+  - {name: shaft,  type: shaft,  radius: 0.015, z_min: 0.0, z_max: 0.500, angular_velocity: pi}
+  - name: worm
+    type: worm
+    z_start: 0.0
+    tip_radius: 0.030       # thread tip at the casing radius
+    root_radius: 0.015      # the shaft
+    hand: left              # left-handed: turning at +pi rad/s conveys toward +z
+    angular_velocity: pi    # rad/s (Table 1)
+    sections:
+      - {length: 0.300, pitch: 0.050, thickness_angle: 90}
+  - {name: inlet_cover,  type: cover, z: 0.000, inner_radius: 0.015, outer_radius: 0.030, facing: +z}
+  - name: outlet_cover
+    type: cover
+    z: 0.350                # starts at the end of the gap, then moves with the servo
+    inner_radius: 0.015
+    outer_radius: 0.030
+    facing: -z
+    angular_velocity: pi/2  # rad/s (Table 1)
+    servo: {pressure: 4000} # Pa (section 3.2)
+particles:
+  - structured_fill:
+      radius: 0.0010
+      inner_radius: 0.015
+      outer_radius: 0.030
+      z_range: [0.0, 0.350]
+      helix_z_range: [0.0, 0.300]
+      pitch: 0.050
+time:
+  dt: 1.0e-5                # s, as the LIGGGHTS peer run (0.41 dt_crit for 2 mm balls)
+  duration: 0.1             # s
+measurements:
+  window_steps: 20000       # the paper's averaging window (0.64 s here)
+  bin_width: 0.025          # m
+  z_range: [0.0, 0.500]
+  casing: casing
+  heat: true
+  covers: [inlet_cover, outlet_cover]
+  shaft: [worm, shaft]
+  helicoid: {worm: worm, turns: 2}
+  summary_from: 4.0         # s: the consolidated state (section 3.1)
+  summary_to: 8.0
+output:
+  directory: results/press_2mm
+  record_every: 200
+  snapshot_every: 25000
+  checkpoint_every: 50000
