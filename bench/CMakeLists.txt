@@ -8,3 +8,6 @@ target_link_libraries(micro_benchmarks PRIVATE pressdem_physics benchmark::bench
 
 add_executable(press_throughput press_throughput.cpp)
 target_link_libraries(press_throughput PRIVATE pressdem_io)
+
+add_executable(accuracy_trade accuracy_trade.cpp)
+target_link_libraries(accuracy_trade PRIVATE pressdem_io)

@@ -26,6 +26,12 @@ struct RunSummary {
   double shaft_power = 0.0;            ///< mean over windows (W)
   double peak_casing_pressure_z = 0.0, peak_heat_z = 0.0;  ///< bin centres of the maxima (m)
   int peak_sector_pressure = -1, peak_sector_heat = -1;
+  /// Profiles averaged over the windows of the summary interval, and their window-to-window
+  /// standard deviation: casing pressure (Pa) and heat rate (W) per axial bin, helicoid sector
+  /// pressure (Pa) and heat flux (W/m^2).
+  std::vector<double> casing_pressure, casing_pressure_std, heat_rate, heat_rate_std;
+  std::vector<double> sector_pressure, sector_pressure_std, sector_heat_flux, sector_heat_flux_std;
+  int windows = 0;                     ///< windows in the summary interval
   bool interrupted = false;            ///< stopped by a signal (a checkpoint was written)
 };
 

@@ -21,15 +21,20 @@ std::vector<const WindowResult*> windows_in(const Scene& scene, const PressMeasu
   return out;
 }
 
-std::vector<double> mean_profile(const std::vector<const WindowResult*>& ws,
-                                 const std::vector<double> WindowResult::*field) {
-  std::vector<double> mean;
-  for (const WindowResult* w : ws) {
-    const std::vector<double>& v = w->*field;
-    if (mean.empty()) mean.assign(v.size(), 0.0);
-    for (std::size_t k = 0; k < v.size() && k < mean.size(); ++k) mean[k] += v[k] / static_cast<double>(ws.size());
+/// Mean and standard deviation over windows of each entry of a per-window profile.
+void profile(const std::vector<const WindowResult*>& ws, const std::vector<double> WindowResult::*field,
+             std::vector<double>& mean, std::vector<double>& spread) {
+  mean.clear();
+  spread.clear();
+  if (ws.empty()) return;
+  const std::size_t n = (ws.front()->*field).size();
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<double> values;
+    for (const WindowResult* w : ws) values.push_back((w->*field)[k]);
+    const MeanSpread m = mean_spread(values);
+    mean.push_back(m.mean);
+    spread.push_back(m.spread);
   }
-  return mean;
 }
 
 int argmax(const std::vector<double>& v) {
@@ -63,12 +68,17 @@ RunSummary summarise(const Scene& scene, const Simulation& sim, const PressMeasu
   for (const WindowResult* w : ws) power.push_back(w->shaft_power);
   s.shaft_power = mean_spread(power).mean;
   const std::vector<double> edges = scene.measurements.bins.edges();
-  const int pc = argmax(mean_profile(ws, &WindowResult::casing_pressure));
-  const int ph = argmax(mean_profile(ws, &WindowResult::heat_rate));
+  s.windows = static_cast<int>(ws.size());
+  profile(ws, &WindowResult::casing_pressure, s.casing_pressure, s.casing_pressure_std);
+  profile(ws, &WindowResult::heat_rate, s.heat_rate, s.heat_rate_std);
+  profile(ws, &WindowResult::sector_pressure, s.sector_pressure, s.sector_pressure_std);
+  profile(ws, &WindowResult::sector_heat_flux, s.sector_heat_flux, s.sector_heat_flux_std);
+  const int pc = argmax(s.casing_pressure);
+  const int ph = argmax(s.heat_rate);
   if (pc >= 0) s.peak_casing_pressure_z = 0.5 * (edges[pc] + edges[pc + 1]);
   if (ph >= 0) s.peak_heat_z = 0.5 * (edges[ph] + edges[ph + 1]);
-  s.peak_sector_pressure = argmax(mean_profile(ws, &WindowResult::sector_pressure));
-  s.peak_sector_heat = argmax(mean_profile(ws, &WindowResult::sector_heat_flux));
+  s.peak_sector_pressure = argmax(s.sector_pressure);
+  s.peak_sector_heat = argmax(s.sector_heat_flux);
   return s;
 }
 
