@@ -1,6 +1,7 @@
 #pragma once
 /// A wall of the scene: one analytic shape in its body frame plus its rigid motion.
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "geometry/annular_disc.hpp"
@@ -20,18 +21,27 @@ struct Wall {
   WallShape shape;
   RigidMotion motion;
 
-  /// Emits every local closest surface point (world frame) closer than reach (m) to world point p.
+  /// Emits every local closest surface point (world frame) closer than reach (m) to world point p,
+  /// the wall standing at `pose` (its motion frozen for the step).
   template <class Emit>
-  void query(const Vec3& p, double reach, Emit&& emit) const {
-    const Vec3 body = motion.to_body(p);
+  void query(const FrozenPose& pose, const Vec3& p, double reach, Emit&& emit) const {
+    const Vec3 body = pose.to_body(p);
     std::visit(
         [&](const auto& s) {
           s.query(body, reach, [&](const SurfacePoint& b) {
-            emit(SurfacePoint{motion.point_to_world(b.point), motion.direction_to_world(b.normal), b.distance,
-                              b.feature});
+            emit(SurfacePoint{pose.point_to_world(b.point), pose.direction_to_world(b.normal), b.distance, b.feature});
           });
         },
         shape);
+  }
+  template <class Emit>
+  void query(const Vec3& p, double reach, Emit&& emit) const {
+    query(motion.frozen(), p, reach, std::forward<Emit>(emit));
+  }
+  /// Signed distance (m) of world point p for the wall at `pose`, > 0 on the free side.
+  double signed_distance(const FrozenPose& pose, const Vec3& p) const {
+    const Vec3 body = pose.to_body(p);
+    return std::visit([&](const auto& s) { return s.signed_distance(body); }, shape);
   }
   /// Largest distance of the surface from the spin axis (m), bounding how far a spin moves it;
   /// 0 for planes (which translate but do not spin).
@@ -44,10 +54,7 @@ struct Wall {
         shape);
   }
   /// Signed distance (m) of world point p, > 0 on the free side.
-  double signed_distance(const Vec3& p) const {
-    const Vec3 body = motion.to_body(p);
-    return std::visit([&](const auto& s) { return s.signed_distance(body); }, shape);
-  }
+  double signed_distance(const Vec3& p) const { return signed_distance(motion.frozen(), p); }
 };
 
 }  // namespace pressdem
