@@ -34,7 +34,7 @@ particles:
       pitch: 0.050
 time:
   dt_fraction: 0.2          # of dt_crit = 1.6e-4 s
-  duration: 0.5             # s of settling
+  duration: 0.3             # s of settling
 measurements:
   window_steps: 5000
   casing: casing

@@ -107,6 +107,13 @@ void print_summary(std::FILE* f, const Scene& scene, const Simulation& sim, cons
       std::fprintf(f, "  helicoid: pressure peaks in sector %d, heat flux in sector %d (0 = next to the thread's end)\n",
                    s.peak_sector_pressure, s.peak_sector_heat);
   }
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    const Wall& wall = sim.walls()[w];
+    const WallLoad& load = sim.wall_loads()[w];
+    if (wall.motion.angular_velocity == 0.0 && wall.motion.velocity.isZero() && load.work == 0.0) continue;
+    std::fprintf(f, "  moving wall %-12s torque (last step) %.4g N m, power %.4g W, work %.5g J\n", wall.name.c_str(),
+                 load.torque.z(), load.power, load.work);
+  }
   std::fprintf(f, "  energy (J): kinetic %.5g, spring %.5g, gravity work %.5g, wall work %.5g, slip %.5g, "
                "damping %.5g\n", l.kinetic(), l.spring, l.gravity_work, l.wall_work, l.slip, l.damping);
   std::fprintf(f, "  energy residual %.4g J = %.3g of the energy scale\n", l.residual(), s.energy_residual);
