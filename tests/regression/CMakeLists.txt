@@ -1,0 +1,71 @@
+## Run-level regression tests: the pressdem command line on the small scenes configs/tiny_*.yaml.
+## Each test is a Python script (Debian's /usr/bin/python3 with numpy and h5py, as scripts/setup.sh
+## installs them) that runs the pressdem binary in a temporary folder; see the docstring at the top of
+## each script. All run with OMP_NUM_THREADS=1 unless the test is about threads, each in seconds.
+## Labels: regression; known_bug marks the tests that fail until the engine bugs they name are fixed
+## (`ctest -LE known_bug` leaves them out).
+
+find_program(PRESSDEM_REGRESSION_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(PRESSDEM_REGRESSION_PYTHON python3)
+
+# LD_PRELOAD helper: keeps every checkpoint a run writes and can raise a signal right after the k-th
+# (checkpoint_spy.c). Built without sanitizers so that it preloads into any build of pressdem.
+add_library(checkpoint_spy SHARED checkpoint_spy.c)
+target_link_libraries(checkpoint_spy PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(checkpoint_spy PRIVATE -fno-sanitize=all)
+target_link_options(checkpoint_spy PRIVATE -fno-sanitize=all)
+
+# `cmake --build build --target regression_tests` builds what these tests need.
+add_custom_target(regression_tests DEPENDS pressdem checkpoint_spy)
+
+set(here ${CMAKE_CURRENT_SOURCE_DIR})
+set(common --pressdem $<TARGET_FILE:pressdem> --source ${CMAKE_SOURCE_DIR} --spy $<TARGET_FILE:checkpoint_spy>)
+set(reference ${CMAKE_CURRENT_BINARY_DIR}/reference_long)
+
+## pressdem_regression_test(NAME SCRIPT [ARGS...] [LABELS ...])
+function(pressdem_regression_test name script)
+  cmake_parse_arguments(T "" "" "ARGS;LABELS" ${ARGN})
+  add_test(NAME ${name} COMMAND ${PRESSDEM_REGRESSION_PYTHON} ${here}/${script} ${common} ${T_ARGS}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS "regression;${T_LABELS}" SKIP_RETURN_CODE 77 TIMEOUT 180
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive;PYTHONDONTWRITEBYTECODE=1")
+endfunction()
+
+# Restart: N + N steps through a checkpoint equal 2N steps bit for bit (checkpoint, results.h5, summaries).
+foreach(scene tiny_press tiny_box)
+  pressdem_regression_test(regression_restart_${scene}_1thread test_restart.py ARGS --scene ${scene}.yaml --threads 1)
+  pressdem_regression_test(regression_restart_${scene}_2threads test_restart.py ARGS --scene ${scene}.yaml --threads 2)
+endforeach()
+# 1 and 2 threads give the same trajectory and results.
+pressdem_regression_test(regression_thread_count test_threads.py)
+
+# Kill and signals, against one uninterrupted run of configs/tiny_press_long.yaml (a fixture; each test
+# makes its own reference when run alone).
+pressdem_regression_test(regression_reference_long make_reference.py ARGS --out ${reference})
+set_tests_properties(regression_reference_long PROPERTIES FIXTURES_SETUP regression_long_reference)
+pressdem_regression_test(regression_kill test_kill.py ARGS --reference ${reference})
+pressdem_regression_test(regression_kill_after_checkpoint test_kill.py ARGS --reference ${reference} --when checkpoint)
+pressdem_regression_test(regression_sigint test_signals.py ARGS --reference ${reference} --signal INT)
+pressdem_regression_test(regression_sigterm test_signals.py ARGS --reference ${reference} --signal TERM)
+# The continued run's results.h5 equals the uninterrupted one's: nothing recorded twice (restart calls
+# ResultsFile::truncate_after) and nothing lost. Known bug (io/run_driver.cpp): the checkpoint is written
+# without flushing results.h5 first, so a crash right after it loses the rows recorded since the last
+# flush for good (the continued run starts after them).
+pressdem_regression_test(regression_kill_exact_results test_kill.py ARGS --reference ${reference} --exact-results)
+pressdem_regression_test(regression_kill_after_checkpoint_exact_results test_kill.py
+                         ARGS --reference ${reference} --when checkpoint --exact-results LABELS known_bug)
+set_tests_properties(regression_kill regression_kill_after_checkpoint regression_sigint regression_sigterm
+                     regression_kill_exact_results regression_kill_after_checkpoint_exact_results
+                     PROPERTIES FIXTURES_REQUIRED regression_long_reference)
+
+# Invalid scenes: exit status 2, the exact message, no output folder. The strict table holds the cases
+# the reader gets wrong today (duplicate keys, suggestions for absent blocks, sweep key paths, ...).
+pressdem_regression_test(regression_bad_scenes test_bad_scenes.py)
+pressdem_regression_test(regression_bad_scenes_strict test_bad_scenes.py ARGS --table strict LABELS known_bug)
+
+# `pressdem check` prints the derived quantities and creates nothing.
+pressdem_regression_test(regression_check test_check.py)
+
+# Sweeps: per-case results equal lone runs of the cases; the MPI sweep (2 ranks) equals the local one.
+pressdem_regression_test(regression_sweep test_sweep.py ARGS --mode local)
+pressdem_regression_test(regression_sweep_mpi test_sweep.py ARGS --mode mpi)

@@ -1,0 +1,168 @@
+"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-1) for the regression tests.
+
+read(path) gives a dict of named fields (numpy arrays or numbers) in file order, and under "_offsets" the
+byte range (start, length) of each array field, for tests that alter a checkpoint. The layout mirrors
+write_checkpoint(); read() raises FormatError when the file does not parse to its very end, so a change
+of the format shows up here as a clear failure rather than as a wrong comparison.
+"""
+import struct
+
+import numpy as np
+
+MAGIC = b"PRESSDEM-CKPT-1\0"
+WALL_SLOTS = 6          # core/particle_store.hpp kWallSlots
+LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
+SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState
+LEDGER_NAMES = ["kinetic_translation", "kinetic_rotation", "spring", "gravity_work", "wall_work", "slip",
+                "damping", "initial_mechanical", "scale"]
+
+
+WALL_SLOT = np.dtype([("key", "<i4"), ("shear", "<f8", (3,))])  # written packed: 28 bytes a slot
+PAIR_RECORD = np.dtype([("id_a", "<u4"), ("id_b", "<u4"), ("shear", "<f8", (3,))])
+
+
+def altered(path, out_path, field, change):
+    """Writes a copy of checkpoint `path` to out_path with array `field` passed through change(array)
+    (same shape and type), e.g. to test that a restart really depends on it."""
+    c = read(path)
+    start, length = c["_offsets"][field]
+    data = bytearray(open(path, "rb").read())
+    new = np.ascontiguousarray(change(c[field].copy()), dtype=c[field].dtype)
+    assert new.nbytes == length, (field, new.nbytes, length)
+    data[start:start + length] = new.tobytes()
+    with open(out_path, "wb") as f:
+        f.write(bytes(data))
+
+
+class FormatError(Exception):
+    pass
+
+
+class _Reader:
+    def __init__(self, data, path):
+        self.data, self.pos, self.path = data, 0, path
+
+    def take(self, n):
+        if self.pos + n > len(self.data):
+            raise FormatError(f"{self.path}: truncated at byte {self.pos} (wanted {n} more)")
+        b = self.data[self.pos:self.pos + n]
+        self.pos += n
+        return b
+
+    def u64(self):
+        return struct.unpack("<Q", self.take(8))[0]
+
+    def f64(self):
+        return struct.unpack("<d", self.take(8))[0]
+
+    def u8(self):
+        return self.take(1)[0]
+
+    def count(self):
+        n = self.u64()
+        if n > len(self.data):
+            raise FormatError(f"{self.path}: bad array length {n} at byte {self.pos - 8}")
+        return n
+
+    def array(self, dtype, per_item=1):
+        n = self.count()
+        self.last = (self.pos, n * per_item * np.dtype(dtype).itemsize)
+        a = np.frombuffer(self.take(n * per_item * np.dtype(dtype).itemsize), dtype=dtype)
+        return a.reshape(n, per_item) if per_item > 1 else a.copy()
+
+    def doubles(self, n):
+        return np.frombuffer(self.take(8 * n), dtype="<f8").copy()
+
+
+def read(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:16] != MAGIC:
+        raise FormatError(f"{path}: not a pressdem checkpoint (header {data[:16]!r})")
+    r = _Reader(data, path)
+    r.take(16)
+    c = {"scene_hash": r.u64()}
+    offsets = {}
+    for name in ("position", "velocity", "omega", "force", "torque"):
+        c[name] = r.array("<f8", 3)
+        offsets[name] = r.last
+    for name in ("radius", "mass", "inv_mass", "inv_inertia"):
+        c[name] = r.array("<f8")
+        offsets[name] = r.last
+    c["id"] = r.array("<u4")
+    n = r.count()
+    offsets["wall_history"] = (r.pos, n * WALL_SLOTS * WALL_SLOT.itemsize)
+    c["wall_history"] = np.frombuffer(r.take(n * WALL_SLOTS * WALL_SLOT.itemsize),
+                                      dtype=WALL_SLOT).reshape(n, WALL_SLOTS).copy()
+    c["index_of_id"] = r.array("<u4")
+    n = r.count()
+    offsets["pair_history"] = (r.pos, n * PAIR_RECORD.itemsize)
+    c["pair_history"] = np.frombuffer(r.take(n * PAIR_RECORD.itemsize), dtype=PAIR_RECORD).copy()
+    n = r.count()
+    c["wall_motion"] = np.array([r.doubles(8) for _ in range(n)]).reshape(n, 8)  # angle, omega, offset, velocity
+    c["wall_work"] = r.array("<f8")
+    c["previous_wall_power"] = r.array("<f8")
+    c["ledger"] = r.doubles(LEDGER_DOUBLES)
+    c["previous_damping_power_forward"] = r.f64()
+    c["previous_wall_dashpot_power"] = r.f64()
+    c["gravity_potential0"] = r.f64()
+    c["step"] = r.u64()
+    c["time"] = r.f64()
+    c["servos"] = r.array("<f8", SERVO_DOUBLES)
+    c["has_measurements"] = r.u8()
+    acc = {"steps": r.u64(), "step_begin": r.u64(), "time_begin": r.f64(), "slip_begin": r.f64()}
+    for name in ("cover_force", "casing_force", "heat", "sector_force", "sector_heat"):
+        acc[name] = r.array("<f8")
+    acc["torque"] = r.f64()
+    acc["power"] = r.f64()
+    c["accumulator"] = acc
+    windows = []
+    for _ in range(r.count()):
+        w = {"step_begin": r.u64(), "step_end": r.u64(), "time_begin": r.f64(), "time_end": r.f64()}
+        for name in ("cover_pressure", "casing_pressure", "heat_rate", "sector_pressure", "sector_heat_flux"):
+            w[name] = r.array("<f8")
+        for name in ("shaft_torque", "shaft_power", "slip_energy", "heat_energy"):
+            w[name] = r.f64()
+        w["ledger"] = r.doubles(LEDGER_DOUBLES)
+        windows.append(w)
+    c["windows"] = windows
+    c["_offsets"] = offsets
+    if r.pos != len(data):
+        raise FormatError(f"{path}: {len(data) - r.pos} bytes left after the last window (format changed?)")
+    return c
+
+
+def _same(a, b):
+    if isinstance(a, dict):
+        return isinstance(b, dict) and all(_same(a[k], b.get(k)) for k in a if not k.startswith("_"))
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, np.ndarray):
+        return isinstance(b, np.ndarray) and a.shape == b.shape and a.tobytes() == b.tobytes()
+    return struct.pack("<d", a) == struct.pack("<d", b) if isinstance(a, float) else a == b
+
+
+def differences(a, b, prefix=""):
+    """Names of the fields (dotted, windows[k].x) whose bits differ between two read() results."""
+    out = []
+    if isinstance(a, dict):
+        for k in (k for k in a if not k.startswith("_")):
+            out += differences(a[k], b.get(k), f"{prefix}.{k}" if prefix else k) if k in b else [f"{prefix}.{k} missing"]
+        return out
+    if isinstance(a, list):
+        if len(a) != len(b):
+            return [f"{prefix}: {len(a)} vs {len(b)} items"]
+        for k, (x, y) in enumerate(zip(a, b)):
+            out += differences(x, y, f"{prefix}[{k}]")
+        return out
+    if not _same(a, b):
+        detail = ""
+        if isinstance(a, np.ndarray) and a.shape == b.shape and a.dtype.names is None:
+            d = np.abs(a.astype(float) - b.astype(float))
+            detail = f" (max |diff| {d.max():.3g}, {int(np.count_nonzero(d))} of {d.size} values)"
+        elif isinstance(a, np.ndarray):
+            detail = f" (shapes {a.shape} vs {b.shape})"
+        else:
+            detail = f" ({a!r} vs {b!r})"
+        out.append(prefix + detail)
+    return out
