@@ -50,3 +50,22 @@ pressdem_add_test(physics_press_fill
   SOURCES press_fill.cpp
   LABELS physics
   LIBS pressdem_io)
+
+pressdem_add_test(physics_press_helicoid_impact
+  SOURCES press_helicoid_impact.cpp
+  LABELS physics
+  LIBS pressdem_io)
+
+pressdem_add_test(physics_press_screw
+  SOURCES press_screw.cpp
+  LABELS physics
+  LIBS pressdem_io)
+
+pressdem_add_test(physics_press_scene
+  SOURCES press_scene_run.cpp
+  LABELS physics
+  LIBS pressdem_io)
+## The same executable's hidden [.validation] case: one full worm revolution (2 s) of okb1_fill.
+add_test(NAME physics_press_scene_revolution COMMAND physics_press_scene "[.validation]"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(physics_press_scene_revolution PROPERTIES LABELS validation)
