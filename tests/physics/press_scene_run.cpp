@@ -121,11 +121,11 @@ void report_and_check(const SceneRun& r, double duration, double residual_tolera
               r.worst_overlap, r.worst_overlap_time, r.min_centre_distance, r.min_centre_wall.c_str(), r.full_checks);
   std::printf("press_scene_run:   fastest ball %.4f m/s: at most %.3e m between two containment checks\n",
               r.max_speed, r.max_speed * r.check_every * r.dt);
-  std::printf("press_scene_run:   wall work %.6e J (worm %.6e, shaft %.6e) = delta(kinetic + spring) %.6e + slip "
-              "%.6e + damping %.6e - gravity work %.6e + residual %.3e (%.3e of the wall work; worst over the run "
-              "%.3e)\n",
+  std::printf("press_scene_run:   wall work %.6e J (worm %.6e, shaft %.6e); delta(kinetic + spring) %.6e + slip "
+              "%.6e + damping %.6e - gravity work %.6e; ledger residual %.3e J = %.3e of the wall work (worst "
+              "|residual / wall work| over the run once the wall work passed 1e-6 J: %.3e)\n",
               l.wall_work, r.worm_work, r.shaft_work, delta_mechanical, l.slip, l.damping, l.gravity_work,
-              -l.residual(), l.residual() / l.wall_work, r.worst_relative_residual);
+              l.residual(), l.residual() / l.wall_work, r.worst_relative_residual);
   INFO("worst overlap " << r.worst_overlap << ", closest centre " << r.min_centre_distance << " m from "
                         << r.min_centre_wall << ", residual " << l.residual() << " J of wall work " << l.wall_work
                         << " J");
