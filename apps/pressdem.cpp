@@ -102,7 +102,11 @@ int main(int argc, char** argv) {
     }
     pressdem::Scene scene = pressdem::read_scene(path);
     if (case_index >= 0) {
-      scene = pressdem::parse_scene(pressdem::sweep_case_text(scene.text, path, case_index), path);
+      const pressdem::SweepPlan plan = pressdem::expand_sweep(scene.text, path);
+      if (case_index >= static_cast<int>(plan.cases.size()))
+        throw pressdem::SceneError(path + ": --case " + std::to_string(case_index) + ": expected a case index from 0 to " +
+                                   std::to_string(plan.cases.size() - 1));
+      scene = pressdem::parse_sweep_case(plan, plan.cases[case_index], path);
     } else if (scene.has_sweep && command == "run") {
       std::fprintf(stderr, "pressdem: %s declares a sweep: run all cases with 'pressdem sweep %s', or one with --case K\n",
                    path.c_str(), path.c_str());

@@ -13,7 +13,7 @@ namespace pressdem {
 
 namespace {
 
-constexpr char kMagic[16] = "PRESSDEM-CKPT-1";
+constexpr char kMagic[16] = "PRESSDEM-CKPT-2";
 
 class Writer {
  public:

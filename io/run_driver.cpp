@@ -157,6 +157,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   }
 
   auto save = [&]() {
+    out->flush();  // results.h5 holds every row up to the checkpoint's step before the checkpoint exists
     RunState state;
     state.scene_hash = hash;
     state.simulation = sim.save_state();
@@ -217,7 +218,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   const double seconds = progress.elapsed_seconds();
 
   if (status == 0) save();
-  if (o.record_every && sim.step_count() % o.record_every != 0) record_row(*out, scene, sim, servos);
+  if (o.record_every && sim.step_count() % o.record_every != 0 && g_signal == 0) record_row(*out, scene, sim, servos);
   out->flush();
   out->close();
 

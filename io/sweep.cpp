@@ -44,9 +44,13 @@ YAML::Node resolve(YAML::Node root, const std::string& path, const std::string& 
         YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a path to an existing key ('" + walked + "' is not in the scene)");
       next.reset(node[name]);
     } else if (node.IsSequence()) {
-      for (std::size_t k = 0; k < node.size(); ++k)
-        if (node[k].IsMap() && node[k]["name"].IsDefined() && node[k]["name"].Scalar() == name) next.reset(node[k]);
-      if (!next.IsDefined())
+      bool found = false;  // a default YAML::Node is a defined null node: IsDefined() cannot tell
+      for (std::size_t k = 0; k < node.size() && !found; ++k)
+        if (node[k].IsMap() && node[k]["name"].IsDefined() && node[k]["name"].Scalar() == name) {
+          next.reset(node[k]);
+          found = true;
+        }
+      if (!found)
         YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a path to an existing key (no item named '" + name + "')");
     } else {
       YamlMap::fail_at(file, at, "sweep.key", "'" + path + "'", "a path into maps and lists");
@@ -117,6 +121,7 @@ SweepPlan expand_sweep(const std::string& text, const std::string& file) {
     c.index = static_cast<int>(k);
     c.value = values[k].IsScalar() ? values[k].Scalar() : emit(values[k]);
     c.folder = plan.folder + "/case_" + std::to_string(k);
+    c.value_line = values[k].Mark().line + 1;
     copy["name"] = name + "_case" + std::to_string(k);
     copy["output"]["directory"] = c.folder;
     c.scene_text = "# case " + std::to_string(k) + " of the sweep in " + file + ": " + plan.key + " = " + c.value +
@@ -124,6 +129,21 @@ SweepPlan expand_sweep(const std::string& text, const std::string& file) {
     plan.cases.push_back(std::move(c));
   }
   return plan;
+}
+
+Scene parse_sweep_case(const SweepPlan& plan, const SweepCase& c, const std::string& file) {
+  const std::string where = file + " (case " + std::to_string(c.index) + ")";
+  try {
+    return parse_scene(c.scene_text, where);
+  } catch (const SceneError& e) {
+    std::string detail = e.what();
+    if (detail.rfind(where, 0) == 0) {  // drop the location inside the generated case text
+      const std::size_t at = detail.find(": ", where.size());
+      detail = at == std::string::npos ? detail.substr(where.size()) : detail.substr(at + 2);
+    }
+    throw SceneError(file + ":" + std::to_string(c.value_line) + ": sweep.values[" + std::to_string(c.index) +
+                     "] (" + plan.key + " = " + c.value + ") makes an invalid scene: " + detail);
+  }
 }
 
 std::string sweep_case_text(const std::string& text, const std::string& file, int index) {
@@ -135,13 +155,16 @@ std::string sweep_case_text(const std::string& text, const std::string& file, in
 }
 
 int run_sweep(const std::string& scene_path, const SweepOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(scene_path, ec)) throw SceneError(scene_path + ": no such scene file");
+  if (fs::is_directory(scene_path, ec)) throw SceneError(scene_path + ": is a folder, expected a YAML scene file");
   std::ifstream in(scene_path);
-  if (!in) throw SceneError(scene_path + ": no such scene file");
+  if (!in) throw SceneError(scene_path + ": cannot be read");
   std::stringstream buf;
   buf << in.rdbuf();
   const SweepPlan plan = expand_sweep(buf.str(), scene_path);
   // Validate every case before anything runs or any folder is made.
-  for (const SweepCase& c : plan.cases) parse_scene(c.scene_text, scene_path + " (case " + std::to_string(c.index) + ")");
+  for (const SweepCase& c : plan.cases) parse_sweep_case(plan, c, scene_path);
 
   const Rank rank = mpi_rank();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -12,6 +12,7 @@ struct SweepCase {
   std::string value;        ///< the swept value as written in the scene
   std::string scene_text;   ///< the case's complete scene (no sweep block)
   std::string folder;       ///< its results folder
+  int value_line = 0;       ///< line of the value in the sweep file's sweep.values (1-based)
 };
 
 struct SweepPlan {
@@ -24,6 +25,10 @@ struct SweepPlan {
 
 /// Expands the sweep of a scene text (SceneError when it has none or the key path is wrong).
 SweepPlan expand_sweep(const std::string& text, const std::string& file);
+
+/// Parses case c of a sweep read from `file`; a SceneError names the value's line in sweep.values.
+struct Scene;
+Scene parse_sweep_case(const SweepPlan& plan, const SweepCase& c, const std::string& file);
 
 /// Scene text of one case of a sweep scene; the text itself when it has no sweep.
 std::string sweep_case_text(const std::string& text, const std::string& file, int index);

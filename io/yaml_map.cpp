@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace pressdem {
@@ -60,6 +61,17 @@ YamlMap::YamlMap(const YAML::Node& node, std::string prefix, std::string file)
     : node_(node), prefix_(std::move(prefix)), file_(std::move(file)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
     fail_at(file_, node_, prefix_.empty() ? "(top level)" : prefix_, describe_node(node_), "a map of keys");
+  if (!node_.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar())
+      fail_at(file_, kv.first, prefix_.empty() ? "(top level)" : prefix_, describe_node(kv.first) + " as a key",
+              "key names");
+    const auto [it, fresh] = first_line.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+    if (!fresh)
+      fail_at(file_, kv.first, path(kv.first.Scalar()), "a duplicate key",
+              "each key once in a map (first at line " + std::to_string(it->second) + ")");
+  }
 }
 
 void YamlMap::fail_at(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& found,
@@ -78,6 +90,7 @@ void YamlMap::fail(const std::string& key, const std::string& found, const std::
 }
 
 bool YamlMap::has(const std::string& key) const {
+  known_.insert(key);
   return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
 }
 
@@ -220,7 +233,9 @@ YamlMap YamlMap::map(const std::string& key) { return YamlMap(value(key), path(k
 
 void YamlMap::finish() const {
   if (!node_.IsMap()) return;
-  std::vector<std::string> known(used_.begin(), used_.end());
+  std::set<std::string> names = used_;
+  names.insert(known_.begin(), known_.end());
+  std::vector<std::string> known(names.begin(), names.end());
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
     if (used_.count(key)) continue;

@@ -70,6 +70,7 @@ class YamlMap {
   std::string prefix_;
   std::string file_;
   std::set<std::string> used_;
+  mutable std::set<std::string> known_;  ///< keys asked about with has(): suggested, not accepted
 };
 
 /// Text of a scalar node for messages, or a short description of a non-scalar one.

@@ -62,11 +62,10 @@ double scene_critical_dt(const SimulationConfig& config, const ParticleStore& pa
 Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::vector<Wall> walls)
     : config_(std::move(config)), particles_(std::move(particles)), walls_(std::move(walls)) {
   if (walls_.size() > 32) throw std::invalid_argument("at most 32 walls are supported");
-  if (config_.skin <= 0.0) {
-    double min_radius = std::numeric_limits<double>::infinity();
-    for (double r : particles_.radius) min_radius = std::min(min_radius, r);
-    config_.skin = std::isfinite(min_radius) ? 0.2 * min_radius : 1e-3;
-  }
+  min_radius_ = std::numeric_limits<double>::infinity();
+  for (double r : particles_.radius) min_radius_ = std::min(min_radius_, r);
+  if (!std::isfinite(min_radius_)) min_radius_ = 0.0;
+  if (config_.skin <= 0.0) config_.skin = min_radius_ > 0.0 ? 0.2 * min_radius_ : 1e-3;
   neighbours_.set_skin(config_.skin);
   critical_dt_ = scene_critical_dt(config_, particles_, walls_.size());
   if (config_.damping != DampingModel::viscous) {
@@ -514,7 +513,11 @@ void Simulation::check_guards() {
     trip("time-centred mechanical energy went negative (" + std::string(buf) +
          "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
   }
-  if (ledger_.relative_residual() > g.max_energy_residual) {
+  // The yardstick has a floor, the energy of one contact at 1 % overlap, so that the onset error
+  // of the first contact in a scene at rest (energy scale near zero) does not trip the guard.
+  const double floor = 0.5 * std::max(config_.particle_contact.kn, config_.wall_contact.kn) *
+                       std::pow(0.01 * min_radius_, 2);
+  if (std::abs(ledger_.residual()) > g.max_energy_residual * std::max(ledger_.scale, floor)) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", ledger_.residual(),
                   ledger_.relative_residual(), ledger_.scale);

@@ -146,6 +146,7 @@ class Simulation {
   std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
 
   double critical_dt_ = 0.0;
+  double min_radius_ = 0.0;                     ///< smallest ball radius (m)
   double pair_spring_energy_ = 0.0, wall_spring_energy_ = 0.0;
   double step_slip_ = 0.0, step_damping_ = 0.0;
   std::vector<double> previous_wall_power_;    ///< per wall, of the previous step (W)

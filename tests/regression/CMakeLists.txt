@@ -2,8 +2,7 @@
 ## Each test is a Python script (Debian's /usr/bin/python3 with numpy and h5py, as scripts/setup.sh
 ## installs them) that runs the pressdem binary in a temporary folder; see the docstring at the top of
 ## each script. All run with OMP_NUM_THREADS=1 unless the test is about threads, each in seconds.
-## Labels: regression; known_bug marks the tests that fail until the engine bugs they name are fixed
-## (`ctest -LE known_bug` leaves them out).
+## Label: regression.
 
 find_program(PRESSDEM_REGRESSION_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(PRESSDEM_REGRESSION_PYTHON python3)
@@ -53,7 +52,7 @@ pressdem_regression_test(regression_sigterm test_signals.py ARGS --reference ${r
 # flush for good (the continued run starts after them).
 pressdem_regression_test(regression_kill_exact_results test_kill.py ARGS --reference ${reference} --exact-results)
 pressdem_regression_test(regression_kill_after_checkpoint_exact_results test_kill.py
-                         ARGS --reference ${reference} --when checkpoint --exact-results LABELS known_bug)
+                         ARGS --reference ${reference} --when checkpoint --exact-results)
 set_tests_properties(regression_kill regression_kill_after_checkpoint regression_sigint regression_sigterm
                      regression_kill_exact_results regression_kill_after_checkpoint_exact_results
                      PROPERTIES FIXTURES_REQUIRED regression_long_reference)
@@ -61,7 +60,7 @@ set_tests_properties(regression_kill regression_kill_after_checkpoint regression
 # Invalid scenes: exit status 2, the exact message, no output folder. The strict table holds the cases
 # the reader gets wrong today (duplicate keys, suggestions for absent blocks, sweep key paths, ...).
 pressdem_regression_test(regression_bad_scenes test_bad_scenes.py)
-pressdem_regression_test(regression_bad_scenes_strict test_bad_scenes.py ARGS --table strict LABELS known_bug)
+pressdem_regression_test(regression_bad_scenes_strict test_bad_scenes.py ARGS --table strict)
 
 # `pressdem check` prints the derived quantities and creates nothing.
 pressdem_regression_test(regression_check test_check.py)

@@ -1,4 +1,4 @@
-"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-1) for the regression tests.
+"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-2) for the regression tests.
 
 read(path) gives a dict of named fields (numpy arrays or numbers) in file order, and under "_offsets" the
 byte range (start, length) of each array field, for tests that alter a checkpoint. The layout mirrors
@@ -9,7 +9,7 @@ import struct
 
 import numpy as np
 
-MAGIC = b"PRESSDEM-CKPT-1\0"
+MAGIC = b"PRESSDEM-CKPT-2\0"
 WALL_SLOTS = 6          # core/particle_store.hpp kWallSlots
 LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
 SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState

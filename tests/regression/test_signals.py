@@ -58,12 +58,9 @@ def body(t):
             f"results.h5 holds exactly the {n} windows that ended by step {k}, equal to the uninterrupted run's")
     got_s = timeseries_in(h5)
     rows = int((ref_series["step"] <= k).sum())
-    on_grid = k % record == 0
-    extra = 0 if on_grid else 1
-    t.check(len(got_s["step"]) == rows + extra and all(got_s[x][:rows].tobytes() == ref_series[x][:rows].tobytes()
-                                                        for x in got_s),
-            f"results.h5 holds the time series rows up to step {k} ({rows}{' + the row of step %d' % k if extra else ''}),"
-            f" equal to the uninterrupted run's")
+    t.check(len(got_s["step"]) == rows and all(got_s[x][:rows].tobytes() == ref_series[x][:rows].tobytes()
+                                                for x in got_s),
+            f"results.h5 holds the time series rows up to step {k} ({rows}), equal to the uninterrupted run's")
 
     rc, out, err = t.run("run", scene, "--quiet", "--restart", ck, "--output", F, env=t.env(t.threads), timeout=300)
     t.require(rc == 0, f"the run continued from step {k} exits 0 (got {rc}; {err.strip()[-300:]})")
@@ -74,12 +71,8 @@ def body(t):
     bad = [x for x in ref_windows if x not in got_w or got_w[x].tobytes() != ref_windows[x].tobytes()]
     t.check(not bad, f"the continued results.h5 has the uninterrupted run's windows and profiles exactly (differ: {bad[:6]})")
     got_s = timeseries_in(h5)
-    keep = [i for i, s in enumerate(got_s["step"]) if not (s == k and not on_grid)]
-    bad = [x for x in ref_series if x not in got_s or got_s[x][keep].tobytes() != ref_series[x].tobytes()]
-    t.check(not bad, f"its time series equal the uninterrupted run's but for the row of step {k} (differ: {bad[:6]})")
-    if not on_grid:
-        t.note(f"the continued time series hold a row at step {k} (the step of the signal, not a multiple of "
-               f"record_every = {record}) that the uninterrupted run does not have")
+    bad = [x for x in ref_series if x not in got_s or got_s[x].tobytes() != ref_series[x].tobytes()]
+    t.check(not bad, f"its time series equal the uninterrupted run's exactly (differ: {bad[:6]})")
 
 
 if __name__ == "__main__":
