@@ -24,7 +24,7 @@ namespace pressdem {
 /// Load the particles put on one wall in the current step.
 struct WallLoad {
   Vec3 force = Vec3::Zero();    ///< total force on the wall (N)
-  Vec3 torque = Vec3::Zero();   ///< about the origin (N m); torque.z() is the axial (shaft) torque
+  Vec3 torque = Vec3::Zero();   ///< about the wall's body origin (N m); torque.z() is the axial (shaft) torque
   double normal_force = 0.0;    ///< sum of compressive normal contact forces (N)
   double power = 0.0;           ///< rate of work of the wall on the particles (W)
   double work = 0.0;            ///< cumulative work on the particles (J)
