@@ -55,7 +55,7 @@ struct LinearContactLaw {
       fn -= cn * vn;
     }
     if (!allow_pulling) fn = std::max(fn, 0.0);
-    Vec3 dashpot = (fn - spring_n) * n;
+    Vec3 dashpot = viscous_ratio > 0.0 ? Vec3((fn - spring_n) * n) : Vec3::Zero();
 
     // Rotate the history into the current tangent plane, keeping its length (objectivity).
     const double old_len2 = shear.squaredNorm();

@@ -48,7 +48,7 @@ TEST_CASE("normal force is the linear spring kn * overlap, reversible and never 
       REQUIRE(r.force.dot(n) >= 0.0);
       REQUIRE(r.force.norm() == 0.0);
     }
-    REQUIRE(r.damping_energy == 0.0);
+    REQUIRE(r.dashpot_force.norm() == 0.0);  // no dashpot without viscous damping
   }
 }
 
@@ -67,7 +67,7 @@ TEST_CASE("a separating dashpot never pulls unless allow_pulling", "[unit][conta
     const ContactResult r = l.evaluate({n, delta, vn * n, kMass}, shear, 1e-6);
     REQUIRE(r.normal_force == 0.0);
     REQUIRE(r.force.dot(n) == 0.0);
-    REQUIRE(r.damping_energy >= 0.0);
+    REQUIRE(r.dashpot_force.dot(vn * n) <= 0.0);  // the clamped dashpot still only dissipates
     // approaching: spring + dashpot add up
     const ContactResult a = l.evaluate({n, delta, -vn * n, kMass}, shear, 1e-6);
     REQUIRE(a.normal_force == Approx(l.kn * delta + c * vn).epsilon(1e-14));
