@@ -43,15 +43,12 @@ struct Wall {
     const Vec3 body = pose.to_body(p);
     return std::visit([&](const auto& s) { return s.signed_distance(body); }, shape);
   }
-  /// Largest distance of the surface from the spin axis (m), bounding how far a spin moves it;
-  /// 0 for planes (which translate but do not spin).
+  /// How far (m) a spin of 1 rad can move the surface: the worm's tip radius; 0 for the casing,
+  /// shaft and covers (surfaces of revolution about the spin axis) and for planes (which
+  /// translate but do not spin).
   double spin_radius() const {
-    return std::visit(
-        [](const auto& s) -> double {
-          if constexpr (requires { s.max_radius(); }) return s.max_radius();
-          else return 0.0;
-        },
-        shape);
+    if (const Worm* worm = std::get_if<Worm>(&shape)) return worm->max_radius();
+    return 0.0;
   }
   /// Signed distance (m) of world point p, > 0 on the free side.
   double signed_distance(const Vec3& p) const { return signed_distance(motion.frozen(), p); }

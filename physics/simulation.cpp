@@ -476,7 +476,8 @@ void Simulation::trip(const std::string& what) {
   std::ostringstream msg;
   msg << "step " << step_ << " (t = " << time_ << " s): " << what << "; dt = " << config_.dt << " s";
   if (std::isfinite(critical_dt_))
-    msg << ", dt_crit = " << critical_dt_ << " s, suggested dt <= " << 0.2 * critical_dt_ << " s (0.2 dt_crit)";
+    msg << ", dt_crit = " << critical_dt_ << " s, suggested dt <= " << std::min(0.2 * critical_dt_, 0.5 * config_.dt)
+        << " s";
   else
     msg << ", suggested dt <= " << 0.5 * config_.dt << " s";
   if (config_.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
