@@ -20,25 +20,16 @@ Wall read_plane(YamlMap& w) {
   return wall;
 }
 
-Wall read_casing(YamlMap& w) {
-  Casing c;
+/// Casing or shaft: a cylinder of `radius` about z between z_min and z_max (m).
+template <class Cylinder>
+Wall read_cylinder(YamlMap& w) {
+  Cylinder c;
   c.radius = w.number("radius", std::nullopt, Range::positive());
   c.z_min = w.number("z_min", std::nullopt);
   c.z_max = w.number("z_max", std::nullopt);
   if (!(c.z_max > c.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
   Wall wall;
   wall.shape = c;
-  return wall;
-}
-
-Wall read_shaft(YamlMap& w) {
-  Shaft s;
-  s.radius = w.number("radius", std::nullopt, Range::positive());
-  s.z_min = w.number("z_min", std::nullopt);
-  s.z_max = w.number("z_max", std::nullopt);
-  if (!(s.z_max > s.z_min)) w.fail("z_max", describe_node(w.node("z_max")), "a height (m) above z_min");
-  Wall wall;
-  wall.shape = s;
   return wall;
 }
 
@@ -114,8 +105,8 @@ void read_walls(YamlMap& top, Scene& scene) {
       if (other.name == name) w.fail("name", "'" + name + "'", "a name no other wall has");
     const std::string type = w.choice("type", {"plane", "casing", "shaft", "cover", "worm"});
     Wall wall = type == "plane"    ? read_plane(w)
-                : type == "casing" ? read_casing(w)
-                : type == "shaft"  ? read_shaft(w)
+                : type == "casing" ? read_cylinder<Casing>(w)
+                : type == "shaft"  ? read_cylinder<Shaft>(w)
                 : type == "cover"  ? read_cover(w, k, scene)
                                    : read_worm(w);
     wall.name = name;
