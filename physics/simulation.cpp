@@ -32,16 +32,6 @@ std::string format_vec(const Vec3& x) {
   return buf;
 }
 
-struct BlockSums {
-  double spring = 0, slip = 0, damping = 0;
-  double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
-  double guard_kinetic = 0;      ///< time-centred kinetic energy without gravity's acceleration
-  double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
-  double overlap = 0;
-  std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
-  int overlap_wall = -1;
-  std::uint32_t nonfinite = UINT32_MAX;
-};
 
 }  // namespace
 
@@ -180,8 +170,11 @@ void Simulation::compute_wall_contacts() {
   const std::size_t nw = walls_.size();
   const std::size_t blocks = block_count(n);
   const double dt = initialised_ ? config_.dt : 0.0;
-  std::vector<BlockSums> sums(blocks);
-  std::vector<WallLoad> loads(blocks * nw);
+  // Scratch reused from step to step: no allocation in the step loop once sizes are reached.
+  std::vector<BlockSums>& sums = block_sums_;
+  sums.assign(blocks, BlockSums{});
+  std::vector<WallLoad>& loads = block_loads_;
+  loads.assign(blocks * nw, WallLoad{});
   const LinearContactLaw& law = config_.wall_contact;
   const bool viscous = law.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
   if (viscous) {
@@ -311,7 +304,8 @@ void Simulation::compute_pair_contacts() {
     pair_dashpot_torque_.resize(entries);
   }
   const std::size_t blocks = block_count(n);
-  std::vector<BlockSums> sums(blocks);
+  std::vector<BlockSums>& sums = block_sums_;
+  sums.assign(blocks, BlockSums{});
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
@@ -381,7 +375,8 @@ void Simulation::gather_and_finish(bool kick) {
   const auto& nl = neighbours_;
   const std::size_t n = p.size();
   const std::size_t blocks = block_count(n);
-  std::vector<BlockSums> sums(blocks);
+  std::vector<BlockSums>& sums = block_sums_;
+  sums.assign(blocks, BlockSums{});
   const double dt = config_.dt;
   const double alpha = config_.damping == DampingModel::local ? config_.local_damping : 0.0;
   const Vec3 g = config_.gravity;

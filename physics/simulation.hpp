@@ -107,6 +107,17 @@ class Simulation {
   void initialise();
 
  private:
+  /// Partial sums of one block of particles (reductions combine blocks in order).
+  struct BlockSums {
+    double spring = 0, slip = 0;
+    double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
+    double guard_kinetic = 0;      ///< time-centred kinetic energy without gravity's acceleration
+    double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
+    double overlap = 0;
+    std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
+    int overlap_wall = -1;
+    std::uint32_t nonfinite = UINT32_MAX;
+  };
   struct OverlapRecord {
     double fraction = 0.0;
     std::uint32_t a = 0, b = 0;  ///< ids; b = UINT32_MAX for a wall contact
@@ -127,6 +138,8 @@ class Simulation {
   std::vector<WallLoad> wall_loads_;
   std::vector<RigidMotion> wall_pose_at_build_;
   std::vector<FrozenPose> poses_;               ///< wall poses of the current step
+  std::vector<BlockSums> block_sums_;           ///< scratch of the reductions
+  std::vector<WallLoad> block_loads_;           ///< scratch: wall loads per block
   NeighbourList neighbours_;
   EnergyLedger ledger_;
   ContactObserver* observer_ = nullptr;
