@@ -41,8 +41,9 @@ void print_derived(const pressdem::Scene& s) {
     min_mass = std::min(min_mass, m);
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
-  // Store, wall histories, neighbour entries (about 7 per ball) with their per-entry force buffers.
-  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 7 * (4 + 24 + 24 + 24 + 8 + 4);
+  // Store, wall histories, neighbour entries (about 7 per ball: partner, shear, force record,
+  // reverse index) and the cell grid; Simulation::memory_bytes() counts a running scene exactly.
+  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 7 * (4 + 24 + 48 + 4) + 12;
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  particles          %zu\n", s.particles.size());
   std::printf("  total mass         %.6g kg\n", mass);
@@ -52,7 +53,7 @@ void print_derived(const pressdem::Scene& s) {
   std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
   std::printf("  steps to run       %llu (%.6g s simulated)\n", static_cast<unsigned long long>(s.steps),
               static_cast<double>(s.steps) * s.config.dt);
-  std::printf("  estimated memory   %.1f MiB (%.0f bytes per ball)\n",
+  std::printf("  estimated memory   %.3g MiB (%.0f bytes per ball)\n",
               bytes_per_ball * static_cast<double>(s.particles.size()) / (1 << 20), bytes_per_ball);
   for (const std::string& line : s.fill_reports) std::printf("  fill               %s\n", line.c_str());
 }

@@ -1,7 +1,8 @@
-/// Whole-scene throughput of the dense bed: `bed_throughput [nx ny nz] [repeats] [steps]`.
-/// For 1 and 2 threads: 200 warm-up steps, then `steps` timed steps (default 2000), repeated;
+/// Whole-scene throughput of the dense bed: `bed_throughput [nx ny nz] [repeats] [steps] [threads]`.
+/// For each thread count of `threads` (comma-separated single digits, default 1,2): 200 warm-up steps, then `steps` timed steps (default 2000), repeated;
 /// one JSON line per run, then median, min and max particle-steps per second.
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,16 +12,33 @@
 
 #include "bench/bed_scene.hpp"
 
+namespace {
+/// Resident set size of this process (bytes), from /proc/self/statm.
+double resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  long pages = 0, resident = 0;
+  if (f) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace pressdem;
   const int nx = argc > 3 ? std::atoi(argv[1]) : 20, ny = argc > 3 ? std::atoi(argv[2]) : 20,
             nz = argc > 3 ? std::atoi(argv[3]) : 50;
   const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
   const int steps = argc > 5 ? std::atoi(argv[5]) : 2000;
-  for (int threads : {1, 2}) {
+  std::vector<int> thread_counts;
+  for (const char* c = argc > 6 ? argv[6] : "1,2"; *c; ++c)
+    if (*c >= '1' && *c <= '9') thread_counts.push_back(std::atoi(c));
+  for (int threads : thread_counts) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
     for (int r = 0; r < repeats; ++r) {
+      const double rss_before = resident_bytes();
       bench::Bed bed = bench::make_bed(nx, ny, nz);
       Simulation sim(bed.config, std::move(bed.particles), std::move(bed.walls));
       sim.initialise();
@@ -30,13 +48,22 @@ int main(int argc, char** argv) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(sim.particles().size()) * steps / seconds;
       rates.push_back(rate);
+      const double balls = static_cast<double>(sim.particles().size());
+      // Held: what the engine's arrays hold (capacities); resident: growth of the process's RSS over
+      // set-up and run (meaningful on the first run only, later runs reuse freed pages).
       std::printf("{\"code\":\"pressdem\",\"case\":\"bed\",\"threads\":%d,\"atoms\":%zu,\"steps\":%d,"
-                  "\"seconds\":%.4f,\"particle_steps_per_s\":%.4e}\n",
-                  threads, sim.particles().size(), steps, seconds, rate);
+                  "\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"ns_per_particle_step\":%.2f,"
+                  "\"held_bytes_per_ball\":%.0f,\"resident_bytes_per_ball\":%.0f,\"pairs_per_ball\":%.2f,"
+                  "\"rebuilds\":%zu}\n",
+                  threads, sim.particles().size(), steps, seconds, rate, 1e9 / rate,
+                  static_cast<double>(sim.memory_bytes()) / balls, (resident_bytes() - rss_before) / balls,
+                  static_cast<double>(sim.neighbours().pair_count()) / balls, sim.neighbours().rebuild_count());
     }
     std::sort(rates.begin(), rates.end());
-    std::printf("bed %dx%dx%d, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs)\n", nx, ny, nz,
-                threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats);
+    std::printf("bed %dx%dx%d, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs), "
+                "%.1f ns per particle-step\n",
+                nx, ny, nz, threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats,
+                1e9 / rates[rates.size() / 2]);
   }
   return 0;
 }

@@ -95,8 +95,12 @@ int main(int argc, char** argv) {
       split.integration += t.integration / repeats;
       split.measurements += t.measurements / repeats;
       std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"threads\":%d,\"atoms\":%zu,\"steps\":%d,\"seconds\":%.4f,"
-                  "\"particle_steps_per_s\":%.4e}\n",
-                  scene.name.c_str(), threads, n, steps, seconds, rate);
+                  "\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,\"pairs_per_ball\":%.2f,"
+                  "\"rebuilds\":%zu}\n",
+                  scene.name.c_str(), threads, n, steps, seconds, rate,
+                  static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
+                  static_cast<double>(rig.sim.neighbours().pair_count()) / static_cast<double>(n),
+                  rig.sim.neighbours().rebuild_count());
     }
     std::sort(rates.begin(), rates.end());
     const double per = 1e9 / (static_cast<double>(n) * steps);

@@ -40,6 +40,11 @@ particles:
       z_range: [0.0, 0.120]
       helix_z_range: [0.0, 0.100]
       pitch: 0.050
+# At 4 pi rad/s the thread end sweeps balls against the pile before the servo cover: pinched balls
+# reach 0.3 to 0.5 of the radius late in the run (the paper's "stretched" balls). This scene tests
+# stopping and restarting, not the contact limit, so the overlap guard sits above that.
+guards:
+  max_overlap_fraction: 0.8
 neighbours:
   skin: 0.0005                # m: lists kept over several steps
   resort_every_steps: 500

@@ -148,4 +148,11 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore& partic
   return grid.cell_particles;
 }
 
+std::size_t NeighbourList::memory_bytes() const noexcept {
+  auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_entry) +
+         held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
+         held(grid_.particle_cell);
+}
+
 }  // namespace pressdem

@@ -29,6 +29,8 @@ class NeighbourList {
 
   std::size_t pair_count() const noexcept { return partner.size(); }
   std::size_t rebuild_count() const noexcept { return rebuilds_; }
+  /// Bytes held by the list, its history and its cell grid (capacities).
+  std::size_t memory_bytes() const noexcept;
 
   /// Row i holds partners j > i: entries row_offset[i] .. row_offset[i+1].
   std::vector<std::uint32_t> row_offset{0};

@@ -73,4 +73,16 @@ void ParticleStore::reserve(std::size_t n) {
   index_of_id.reserve(n);
 }
 
+namespace {
+template <class T>
+std::size_t held(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t ParticleStore::memory_bytes() const noexcept {
+  return held(position) + held(velocity) + held(omega) + held(force) + held(torque) + held(radius) + held(mass) +
+         held(inv_mass) + held(inv_inertia) + held(id) + held(wall_history) + held(index_of_id);
+}
+
 }  // namespace pressdem

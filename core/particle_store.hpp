@@ -44,6 +44,9 @@ class ParticleStore {
   void permute(const std::vector<std::uint32_t>& order);
 
   void reserve(std::size_t n);
+
+  /// Bytes held by the fields (capacities, not sizes).
+  std::size_t memory_bytes() const noexcept;
 };
 
 }  // namespace pressdem

@@ -15,6 +15,21 @@ struct ContactKinematics {
   double effective_mass;     ///< m_i m_j / (m_i + m_j), or m_i against a wall (kg)
 };
 
+/// One contact in plain components, the form the step loops hand to LinearContactLaw::apply so that
+/// the compiler can vectorise a batch of contacts (one SIMD lane each). Same meaning and units as
+/// ContactKinematics / ContactResult; the shear is read and written in place.
+struct ContactLane {
+  double nx, ny, nz;        ///< unit normal, towards this particle
+  double overlap;           ///< m
+  double vx, vy, vz;        ///< relative velocity of the contact point (m/s)
+  double effective_mass;    ///< kg (read by the viscous model only)
+  double sx, sy, sz;        ///< tangential spring displacement (m), in and out
+  double fx = 0, fy = 0, fz = 0;     ///< force on this particle (N)
+  double dx = 0, dy = 0, dz = 0;     ///< its dashpot part (N), viscous model only
+  double normal_force = 0, slip_energy = 0, stored_energy = 0;  ///< N, J, J
+  bool sliding = false;
+};
+
 /// What one contact does in one step.
 struct ContactResult {
   Vec3 force = Vec3::Zero();     ///< on this particle (N); the other body gets -force
@@ -41,54 +56,82 @@ struct LinearContactLaw {
   /// updated in place: rotated into the current tangent plane (magnitude kept), advanced by
   /// v_t dt, and capped so that |ks shear| <= mu Fn.
   ContactResult evaluate(const ContactKinematics& c, Vec3& shear, double dt) const noexcept {
-    ContactResult r;
+    return viscous_ratio > 0.0 ? evaluate_as<true>(c, shear, dt) : evaluate_as<false>(c, shear, dt);
+  }
+
+  /// evaluate() with the damping model fixed at compile time: Viscous must be viscous_ratio > 0.
+  template <bool Viscous>
+  [[gnu::always_inline]] inline ContactResult evaluate_as(const ContactKinematics& c, Vec3& shear,
+                                                          double dt) const noexcept {
     const Vec3& n = c.normal;
-    const double vn = c.relative_velocity.dot(n);
-    const Vec3 vt = c.relative_velocity - vn * n;
+    const Vec3& v = c.relative_velocity;
+    ContactLane lane{n.x(), n.y(), n.z(), c.overlap, v.x(), v.y(), v.z(), c.effective_mass,
+                     shear.x(), shear.y(), shear.z()};
+    apply<Viscous>(lane, dt);
+    shear = Vec3(lane.sx, lane.sy, lane.sz);
+    ContactResult r;
+    r.force = Vec3(lane.fx, lane.fy, lane.fz);
+    r.normal_force = lane.normal_force;
+    r.slip_energy = lane.slip_energy;
+    if constexpr (Viscous) r.dashpot_force = Vec3(lane.dx, lane.dy, lane.dz);
+    r.stored_energy = lane.stored_energy;
+    r.sliding = lane.sliding;
+    return r;
+  }
+
+  /// The law itself, on one lane, without branches (selects only), so that a loop over lanes
+  /// vectorises. Viscous must be viscous_ratio > 0.
+  template <bool Viscous>
+  [[gnu::always_inline]] inline void apply(ContactLane& c, double dt) const noexcept {
+    const double vn = c.vx * c.nx + c.vy * c.ny + c.vz * c.nz;
+    const double vtx = c.vx - vn * c.nx, vty = c.vy - vn * c.ny, vtz = c.vz - vn * c.nz;
 
     const double spring_n = kn * c.overlap;
     double fn = spring_n;
-    double cn = 0.0, ct = 0.0;
-    if (viscous_ratio > 0.0) {
-      cn = 2.0 * viscous_ratio * std::sqrt(c.effective_mass * kn);
+    double ct = 0.0;
+    if constexpr (Viscous) {
       ct = 2.0 * viscous_ratio * std::sqrt(c.effective_mass * ks);
-      fn -= cn * vn;
+      fn -= 2.0 * viscous_ratio * std::sqrt(c.effective_mass * kn) * vn;
     }
-    if (!allow_pulling) fn = std::max(fn, 0.0);
-    Vec3 dashpot = viscous_ratio > 0.0 ? Vec3((fn - spring_n) * n) : Vec3::Zero();
+    fn = allow_pulling ? fn : (fn > 0.0 ? fn : 0.0);
 
     // Rotate the history into the current tangent plane, keeping its length (objectivity).
-    const double old_len2 = shear.squaredNorm();
-    if (old_len2 > 0.0) {
-      shear -= shear.dot(n) * n;
-      const double new_len2 = shear.squaredNorm();
-      if (new_len2 > 0.0) shear *= std::sqrt(old_len2 / new_len2);
-    }
-    const Vec3 rotated = shear;
-    const Vec3 increment = vt * dt;
-    shear += increment;
-    Vec3 fs = -ks * shear;
-    const double fs_len2 = fs.squaredNorm();
+    const double old_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
+    const double sn = old_len2 > 0.0 ? c.sx * c.nx + c.sy * c.ny + c.sz * c.nz : 0.0;
+    double rx = c.sx - sn * c.nx, ry = c.sy - sn * c.ny, rz = c.sz - sn * c.nz;
+    const double new_len2 = rx * rx + ry * ry + rz * rz;
+    const double rescale = old_len2 > 0.0 && new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
+    rx *= rescale;
+    ry *= rescale;
+    rz *= rescale;
+
+    const double ix = vtx * dt, iy = vty * dt, iz = vtz * dt;
+    const double tx = rx + ix, ty = ry + iy, tz = rz + iz;  // trial displacement
+    const double fs_len2 = ks * ks * (tx * tx + ty * ty + tz * tz);
     const double cap = friction * std::abs(fn);
-    Vec3 ft;
-    if (fs_len2 > cap * cap) {
-      fs *= cap / std::sqrt(fs_len2);
-      shear = -fs / ks;
-      // Work put in by the relative motion (trapezoidal force, as the integrator sees it) minus
-      // the change of stored energy: exactly what the spring did not store.
-      r.slip_energy = 0.5 * ks * (rotated + shear).dot(increment) -
-                      0.5 * ks * (shear.squaredNorm() - rotated.squaredNorm());
-      ft = fs;
-      r.sliding = true;
-    } else {
-      ft = fs - ct * vt;
-      dashpot -= ct * vt;
+    const bool sliding = fs_len2 > cap * cap;
+    const double scale = sliding ? cap / std::sqrt(fs_len2) : 1.0;
+    c.sx = tx * scale;  // on the Coulomb limit while sliding
+    c.sy = ty * scale;
+    c.sz = tz * scale;
+    const double fsx = -ks * c.sx, fsy = -ks * c.sy, fsz = -ks * c.sz;
+    // Work put in by the relative motion (trapezoidal force, as the integrator sees it) minus the
+    // change of stored energy: exactly what the spring did not store.
+    const double slip = 0.5 * ks * ((rx + c.sx) * ix + (ry + c.sy) * iy + (rz + c.sz) * iz) -
+                        0.5 * ks * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz - (rx * rx + ry * ry + rz * rz));
+    c.slip_energy = sliding ? slip : 0.0;
+    c.sliding = sliding;
+    const double cdt = Viscous && !sliding ? -ct : 0.0;  // tangential dashpot only while sticking
+    c.fx = fn * c.nx + fsx + cdt * vtx;
+    c.fy = fn * c.ny + fsy + cdt * vty;
+    c.fz = fn * c.nz + fsz + cdt * vtz;
+    if constexpr (Viscous) {
+      c.dx = (fn - spring_n) * c.nx + cdt * vtx;
+      c.dy = (fn - spring_n) * c.ny + cdt * vty;
+      c.dz = (fn - spring_n) * c.nz + cdt * vtz;
     }
-    r.dashpot_force = dashpot;
-    r.normal_force = fn;
-    r.force = fn * n + ft;
-    r.stored_energy = 0.5 * kn * c.overlap * c.overlap + fs.squaredNorm() / (2.0 * ks);
-    return r;
+    c.normal_force = fn;
+    c.stored_energy = 0.5 * (kn * c.overlap * c.overlap - (fsx * c.sx + fsy * c.sy + fsz * c.sz));
   }
 };
 

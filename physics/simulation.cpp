@@ -161,6 +161,9 @@ void Simulation::update_wall_candidates() {
     for (std::size_t w = 0; w < walls_.size(); ++w)
       if (walls_[w].signed_distance(poses[w], particles_.position[i]) < particles_.radius[i] + skin) mask |= 1u << w;
     wall_candidates_[i] = mask;
+    // No wall within reach until the next rebuild: its contacts (if any) ended.
+    if (mask == 0)
+      for (WallHistorySlot& slot : particles_.wall_history[i]) slot = WallHistorySlot{};
   }
 }
 
@@ -176,7 +179,8 @@ void Simulation::compute_wall_contacts() {
   std::vector<WallLoad>& loads = block_loads_;
   loads.assign(blocks * nw, WallLoad{});
   const LinearContactLaw& law = config_.wall_contact;
-  const bool viscous = law.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
+  const bool law_viscous = law.viscous_ratio > 0.0;
+  const bool viscous = law_viscous || config_.particle_contact.viscous_ratio > 0.0;
   if (viscous) {
     dashpot_force_.resize(n);
     dashpot_torque_.resize(n);
@@ -195,6 +199,15 @@ void Simulation::compute_wall_contacts() {
     for (std::size_t i = b * kBlock; i < end; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fd = Vec3::Zero(), td = Vec3::Zero();
       std::uint32_t mask = wall_candidates_[i];
+      if (mask == 0) {  // histories were cleared when the mask became empty
+        p.force[i] = f;
+        p.torque[i] = tq;
+        if (viscous) {
+          dashpot_force_[i] = fd;
+          dashpot_torque_[i] = td;
+        }
+        continue;
+      }
       WallHistory& history = p.wall_history[i];
       unsigned touched = 0;
       const double r = p.radius[i];
@@ -222,7 +235,9 @@ void Simulation::compute_wall_contacts() {
           const double arm = r - 0.5 * overlap;
           const Vec3 wall_velocity = pose.velocity_at(sp.point);
           const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
-          const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
+          const ContactKinematics k{nrm, overlap, vrel, p.mass[i]};
+          const ContactResult res =
+              law_viscous ? law.evaluate_as<true>(k, shear, dt) : law.evaluate_as<false>(k, shear, dt);
           f += res.force;
           tq += (-arm * nrm).cross(res.force);
           WallLoad& load = block_loads[w];
@@ -293,13 +308,19 @@ void Simulation::compute_wall_contacts() {
 }
 
 void Simulation::compute_pair_contacts() {
+  const bool viscous = config_.particle_contact.viscous_ratio > 0.0 || config_.wall_contact.viscous_ratio > 0.0;
+  if (viscous) compute_pair_contacts_as<true>();
+  else compute_pair_contacts_as<false>();
+}
+
+template <bool Viscous>
+void Simulation::compute_pair_contacts_as() {
   auto& p = particles_;
   auto& nl = neighbours_;
   const std::size_t n = p.size();
   const std::size_t entries = nl.pair_count();
   pair_terms_.resize(entries);
-  const bool viscous = config_.particle_contact.viscous_ratio > 0.0 || config_.wall_contact.viscous_ratio > 0.0;
-  if (viscous) {
+  if constexpr (Viscous) {
     pair_dashpot_force_.resize(entries);
     pair_dashpot_torque_.resize(entries);
   }
@@ -308,57 +329,111 @@ void Simulation::compute_pair_contacts() {
   sums.assign(blocks, BlockSums{});
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
+  const bool law_viscous = law.viscous_ratio > 0.0;
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
+
+  if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    pair_batches_.resize(omp_get_max_threads());
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     const int thread = omp_get_thread_num();
+    PairBatch& batch = pair_batches_[thread];
     BlockSums s;
+    // Evaluates the batch, then books its lanes in list order: each row's share onto its own
+    // force and torque, the partner's share into the entry's term (summed in the gather).
+    auto flush = [&]() __attribute__((noinline)) {
+      if (law_viscous) batch.evaluate<true>(law, dt);
+      else batch.evaluate<false>(law, dt);
+      for (int k = 0; k < batch.count;) {
+        // One run of lanes of the same row: its force and torque are summed in registers.
+        const std::uint32_t i = batch.row[k];
+        Vec3 f = p.force[i], tq = p.torque[i];
+        for (; k < batch.count && batch.row[k] == i; ++k) {
+          const std::uint32_t e = batch.entry[k];
+          nl.shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
+          const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
+          pair_terms_[e] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
+          f += fk;
+          tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
+          if constexpr (Viscous) {
+            if (law_viscous) {
+              pair_dashpot_force_[e] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
+              pair_dashpot_torque_[e] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
+              dashpot_force_[i] += pair_dashpot_force_[e];
+              dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
+            } else {
+              pair_dashpot_force_[e].setZero();
+              pair_dashpot_torque_[e].setZero();
+            }
+          }
+          s.spring += batch.stored[k];
+          s.slip += batch.slip[k];
+          if (batch.overlap_fraction[k] > s.overlap) {
+            s.overlap = batch.overlap_fraction[k];
+            s.overlap_a = p.id[i];
+            s.overlap_b = p.id[nl.partner[e]];
+            s.overlap_wall = -1;
+          }
+          if (observer)
+            observer->on_pair(thread, {i, nl.partner[e],
+                                        p.position[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
+                                        batch.normal_force[k], batch.slip[k]});
+        }
+        p.force[i] = f;
+        p.torque[i] = tq;
+      }
+      batch.count = 0;
+    };
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
       const Vec3 xi = p.position[i];
+      const Vec3 vi = p.velocity[i];
+      const Vec3 wi = p.omega[i];
       const double ri = p.radius[i];
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
         const std::uint32_t j = nl.partner[e];
         const Vec3 d = xi - p.position[j];
-        const double reach = ri + p.radius[j];
+        const double rj = p.radius[j];
+        const double reach = ri + rj;
         const double dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
           nl.shear[e].setZero();
           pair_terms_[e] = PairTerm{};
-          if (viscous) {
+          if constexpr (Viscous) {
             pair_dashpot_force_[e].setZero();
             pair_dashpot_torque_[e].setZero();
           }
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        const Vec3 nrm = d / dist;
-        const double overlap = reach - dist;
-        const double arm_i = ri - 0.5 * overlap;
-        const double arm_j = p.radius[j] - 0.5 * overlap;
-        const Vec3 vrel = p.velocity[i] - p.velocity[j] - (arm_i * p.omega[i] + arm_j * p.omega[j]).cross(nrm);
-        const double meff = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        const ContactResult res = law.evaluate({nrm, overlap, vrel, meff}, nl.shear[e], dt);
-        pair_terms_[e] = {res.force, (-arm_i * nrm).cross(res.force), arm_j / arm_i};
-        if (viscous) {
-          pair_dashpot_force_[e] = res.dashpot_force;
-          pair_dashpot_torque_[e] = (-arm_i * nrm).cross(res.dashpot_force);
-        }
-        s.spring += res.stored_energy;
-        s.slip += res.slip_energy;
-        const double fraction = overlap / std::min(ri, p.radius[j]);
-        if (fraction > s.overlap) {
-          s.overlap = fraction;
-          s.overlap_a = p.id[i];
-          s.overlap_b = p.id[j];
-          s.overlap_wall = -1;
-        }
-        if (observer)
-          observer->on_pair(thread, {static_cast<std::uint32_t>(i), j, xi - arm_i * nrm, res.normal_force,
-                                      res.slip_energy});
+        const int k = batch.count++;
+        batch.row[k] = static_cast<std::uint32_t>(i);
+        batch.entry[k] = e;
+        batch.dx[k] = d.x();
+        batch.dy[k] = d.y();
+        batch.dz[k] = d.z();
+        batch.ri[k] = ri;
+        batch.rj[k] = rj;
+        const Vec3 v = vi - p.velocity[j];
+        batch.vx[k] = v.x();
+        batch.vy[k] = v.y();
+        batch.vz[k] = v.z();
+        const Vec3& wj = p.omega[j];
+        batch.wix[k] = wi.x();
+        batch.wiy[k] = wi.y();
+        batch.wiz[k] = wi.z();
+        batch.wjx[k] = wj.x();
+        batch.wjy[k] = wj.y();
+        batch.wjz[k] = wj.z();
+        if constexpr (Viscous) batch.meff[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        const Vec3& shear = nl.shear[e];
+        batch.sx[k] = shear.x();
+        batch.sy[k] = shear.y();
+        batch.sz[k] = shear.z();
+        if (batch.full()) flush();
       }
     }
+    flush();
     sums[b] = s;
   }
   pair_spring_energy_ = 0.0;
@@ -371,6 +446,14 @@ void Simulation::compute_pair_contacts() {
 }
 
 void Simulation::gather_and_finish(bool kick) {
+  const bool viscous = !dashpot_force_.empty();
+  if (config_.damping == DampingModel::local && config_.local_damping > 0.0) gather_and_finish_as<Damping::local>(kick);
+  else if (viscous) gather_and_finish_as<Damping::viscous>(kick);
+  else gather_and_finish_as<Damping::none>(kick);
+}
+
+template <Simulation::Damping Model>
+void Simulation::gather_and_finish_as(bool kick) {
   auto& p = particles_;
   const auto& nl = neighbours_;
   const std::size_t n = p.size();
@@ -378,48 +461,42 @@ void Simulation::gather_and_finish(bool kick) {
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(blocks, BlockSums{});
   const double dt = config_.dt;
-  const double alpha = config_.damping == DampingModel::local ? config_.local_damping : 0.0;
+  const double alpha = config_.local_damping;
   const Vec3 g = config_.gravity;
-  const bool viscous = !dashpot_force_.empty();
+  const double quarter_dt2 = 0.25 * dt * dt;
+  const double g2 = g.squaredNorm();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     BlockSums s;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
+    double probe = 0.0;  ///< sum of the positions: not finite as soon as one is not
+    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = begin; i < end; ++i) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
-      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
-        f += pair_terms_[e].force;
-        tq += pair_terms_[e].torque;
-      }
       for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
         const PairTerm& t = pair_terms_[nl.reverse_entry[k]];
         f -= t.force;
-        tq += t.arm_ratio * t.torque;
+        tq += t.partner_torque;
       }
       // Damping forces (local, or the contacts' dashpots) do work 1/2 (F_n + F_n+1).dx over a step:
       // the back half with v(n+1/2) now, the forward half with v(n+3/2) = v(n+1/2) + dt a_n.
-      Vec3 fd = Vec3::Zero(), md = Vec3::Zero();
-      if (alpha > 0.0) {
-        fd = local_damping(f, p.velocity[i], alpha);
-        md = local_damping(tq, p.omega[i], alpha);
-        f += fd;
-        tq += md;
-      } else if (viscous) {
-        fd = dashpot_force_[i];
-        md = dashpot_torque_[i];
-        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
-          fd += pair_dashpot_force_[e];
-          md += pair_dashpot_torque_[e];
+      if constexpr (Model != Damping::none) {
+        Vec3 fd, md;
+        if constexpr (Model == Damping::local) {
+          fd = local_damping(f, p.velocity[i], alpha);
+          md = local_damping(tq, p.omega[i], alpha);
+          f += fd;
+          tq += md;
+        } else {
+          fd = dashpot_force_[i];
+          md = dashpot_torque_[i];
+          for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+            const std::uint32_t e = nl.reverse_entry[k];
+            fd -= pair_dashpot_force_[e];
+            md += pair_dashpot_torque_[e];
+          }
         }
-        for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-          const std::uint32_t e = nl.reverse_entry[k];
-          fd -= pair_dashpot_force_[e];
-          md += pair_terms_[e].arm_ratio * pair_dashpot_torque_[e];
-        }
-      }
-      if (alpha > 0.0 || viscous) {
         s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);
         s.damp_forward += fd.dot(p.velocity[i] + dt * p.inv_mass[i] * f) +
                           md.dot(p.omega[i] + dt * p.inv_inertia[i] * tq);
@@ -432,15 +509,23 @@ void Simulation::gather_and_finish(bool kick) {
       }
       const Vec3 a = p.inv_mass[i] * f;
       const Vec3 alpha_rot = p.inv_inertia[i] * tq;
-      s.kinetic_t += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - 0.25 * dt * dt * a.squaredNorm());
-      s.kinetic_r += 0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - 0.25 * dt * dt * alpha_rot.squaredNorm());
-      s.guard_kinetic += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - 0.25 * dt * dt * (a - g).squaredNorm()) +
-                         0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - 0.25 * dt * dt * alpha_rot.squaredNorm());
+      const double v2 = p.velocity[i].squaredNorm();
+      const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];  // solid sphere (kg m^2)
+      const double rotation = 0.5 * inertia * (p.omega[i].squaredNorm() - quarter_dt2 * alpha_rot.squaredNorm());
+      s.kinetic_t += 0.5 * p.mass[i] * (v2 - quarter_dt2 * a.squaredNorm());
+      s.kinetic_r += rotation;
+      // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
+      // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
+      s.guard_kinetic += p.mass[i] * (2.0 * a.dot(g) - g2);
       s.potential -= p.mass[i] * g.dot(p.position[i]);
-      if (s.nonfinite == UINT32_MAX && !(p.position[i].allFinite() && p.velocity[i].allFinite() &&
-                                          p.omega[i].allFinite() && f.allFinite()))
-        s.nonfinite = p.id[i];
+      probe += p.position[i].sum();
     }
+    // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
+    if (!std::isfinite(0.0 * probe + s.kinetic_t + s.kinetic_r + s.guard_kinetic))
+      for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
+        if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
+              p.force[i].allFinite() && p.torque[i].allFinite()))
+          s.nonfinite = p.id[i];
     sums[b] = s;
   }
   BlockSums total;
@@ -463,8 +548,15 @@ void Simulation::gather_and_finish(bool kick) {
   }
   previous_damping_power_forward_ = total.damp_forward;
   previous_wall_dashpot_power_ = wall_dashpot_power_;
-  guard_kinetic_ = total.guard_kinetic;
+  guard_kinetic_ = total.kinetic_t + total.kinetic_r + 0.5 * quarter_dt2 * total.guard_kinetic;
   nonfinite_id_ = total.nonfinite;
+}
+
+std::size_t Simulation::memory_bytes() const noexcept {
+  auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
+         held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
+         held(wall_candidates_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

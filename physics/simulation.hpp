@@ -17,6 +17,7 @@
 #include "geometry/wall.hpp"
 #include "physics/contact_observer.hpp"
 #include "physics/energy_ledger.hpp"
+#include "physics/pair_batch.hpp"
 #include "physics/simulation_config.hpp"
 
 namespace pressdem {
@@ -93,6 +94,9 @@ class Simulation {
   /// Critical time step of this scene (s), see critical_time_step().
   double critical_dt() const noexcept { return critical_dt_; }
   const PhaseTimes& phase_times() const noexcept { return phase_times_; }
+  /// Bytes held by the particles, the neighbour list, the contact records and the step's scratch
+  /// (capacities; the walls and the observer are not counted).
+  std::size_t memory_bytes() const noexcept;
   /// Largest overlap / smaller radius of the last step (-).
   double max_overlap_fraction() const noexcept { return max_overlap_.fraction; }
 
@@ -111,7 +115,8 @@ class Simulation {
   struct BlockSums {
     double spring = 0, slip = 0;
     double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
-    double guard_kinetic = 0;      ///< time-centred kinetic energy without gravity's acceleration
+    double guard_kinetic = 0;      ///< sum of m (2 a.g - g^2): corrects the time-centred kinetic energy to
+                                   ///< leave gravity's acceleration out (kg m^2/s^4)
     double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
     double overlap = 0;
     std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
@@ -128,7 +133,12 @@ class Simulation {
   void update_wall_candidates();
   void compute_wall_contacts();
   void compute_pair_contacts();
+  template <bool Viscous>
+  void compute_pair_contacts_as();
+  enum class Damping { none, local, viscous };
   void gather_and_finish(bool kick);
+  template <Damping Model>
+  void gather_and_finish_as(bool kick);
   void check_guards();
   void trip(const std::string& what);
 
@@ -147,15 +157,17 @@ class Simulation {
 
   std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
   /// What one neighbour-list entry contributes to its two particles in the current step.
+  /// The row particle's share is added to its force and torque in the pair loop itself.
   struct PairTerm {
-    Vec3 force = Vec3::Zero();   ///< on the row particle (N); the partner gets -force
-    Vec3 torque = Vec3::Zero();  ///< on the row particle (N m); the partner gets arm_ratio * torque
-    double arm_ratio = 0.0;      ///< a_j / a_i, lever arms from the centres to the contact point
+    Vec3 force = Vec3::Zero();           ///< on the row particle (N); the partner gets -force
+    Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
   std::vector<PairTerm> pair_terms_;
+  std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per entry, viscous model only: dashpot part of the force (N)
-  std::vector<Vec3> pair_dashpot_torque_;       ///< per entry, viscous model only: its torque on the row particle
-  std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: wall dashpots' force (N)
+  std::vector<Vec3> pair_dashpot_torque_;       ///< per entry, viscous model only: its torque on the partner
+  std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
+                                                ///< and of its own list row (N)
   std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
 
   double critical_dt_ = 0.0;

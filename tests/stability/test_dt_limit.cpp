@@ -140,7 +140,10 @@ TEST_CASE("1.1 dt_crit with mu = 0.1: without the residual guard nothing diverge
   CHECK(o.finite);
   CHECK(o.escaped.empty());
   CHECK(o.worst_overlap < 0.05);
-  CHECK(max_speed(sim) < 0.05);
+  // Above dt_crit the capped mode is chaotic: the final largest speed was 0.004 and 0.055 m/s in two
+  // builds that differ only in rounding. A diverging mode grows step over step far beyond 0.2 m/s
+  // (the speed of a fall from the bed's top, 28 mm, is 0.74 m/s).
+  CHECK(max_speed(sim) < 0.2);
 }
 
 TEST_CASE("a sticking bed (mu = 10) diverges below dt_crit and the guards stop it without NaN", "[stability]") {

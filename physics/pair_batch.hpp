@@ -1,0 +1,105 @@
+#pragma once
+/// A batch of touching particle pairs in structure-of-arrays form. The step loop fills it with the
+/// touching entries of a few neighbour-list rows, evaluates all of them in one loop that the
+/// compiler vectorises (one SIMD lane per contact, no branches), then hands the results back in
+/// list order, so that sums come out in the same order as a contact-by-contact loop.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "physics/contact_law.hpp"
+
+namespace pressdem {
+
+struct PairBatch {
+  static constexpr int kSize = 64;
+  using Lanes = std::array<double, kSize>;
+
+  int count = 0;
+  std::array<std::uint32_t, kSize> row;    ///< list row (particle i) of each lane
+  std::array<std::uint32_t, kSize> entry;  ///< list entry of each lane
+
+  // Inputs, filled lane by lane.
+  Lanes dx, dy, dz;                        ///< x_i - x_j (m)
+  Lanes ri, rj;                            ///< radii (m)
+  Lanes vx, vy, vz;                        ///< v_i - v_j (m/s)
+  Lanes wix, wiy, wiz, wjx, wjy, wjz;      ///< angular velocities of i and j (rad/s)
+  Lanes meff;                              ///< m_i m_j / (m_i + m_j) (kg), viscous model only
+  Lanes sx, sy, sz;                        ///< shear of i relative to j (m): history in, updated out
+
+  // Outputs of evaluate().
+  Lanes nx, ny, nz;                        ///< unit normal from j towards i
+  Lanes arm_i;                             ///< lever arm of i, centre to contact point (m)
+  Lanes fx, fy, fz;                        ///< contact force on i (N); j gets -f
+  Lanes tix, tiy, tiz, tjx, tjy, tjz;      ///< torque of the contact on i and on j (N m)
+  Lanes dfx, dfy, dfz;                     ///< dashpot part of f (N), viscous law only
+  Lanes dtix, dtiy, dtiz, dtjx, dtjy, dtjz;///< its torques on i and j (N m), viscous law only
+  Lanes normal_force, slip, stored;        ///< N, J (slip work of the step), J (spring energy)
+  Lanes overlap_fraction;                  ///< overlap / smaller radius (-)
+
+  bool full() const noexcept { return count == kSize; }
+
+  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.
+  template <bool ViscousLaw>
+  void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
+    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loop vectorises
+    for (int k = 0; k < count; ++k) {
+      const double dist = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
+      const double inv_dist = 1.0 / dist;
+      const double ux = dx[k] * inv_dist, uy = dy[k] * inv_dist, uz = dz[k] * inv_dist;
+      const double overlap = ri[k] + rj[k] - dist;
+      const double ai = ri[k] - 0.5 * overlap, aj = rj[k] - 0.5 * overlap;
+      // Relative velocity of the contact point: v_i - v_j - (a_i w_i + a_j w_j) x n.
+      const double ax = ai * wix[k] + aj * wjx[k], ay = ai * wiy[k] + aj * wjy[k], az = ai * wiz[k] + aj * wjz[k];
+      ContactLane c{ux,
+                    uy,
+                    uz,
+                    overlap,
+                    vx[k] - (ay * uz - az * uy),
+                    vy[k] - (az * ux - ax * uz),
+                    vz[k] - (ax * uy - ay * ux),
+                    meff[k],
+                    sx[k],
+                    sy[k],
+                    sz[k]};
+      law.apply<ViscousLaw>(c, dt);
+      sx[k] = c.sx;
+      sy[k] = c.sy;
+      sz[k] = c.sz;
+      fx[k] = c.fx;
+      fy[k] = c.fy;
+      fz[k] = c.fz;
+      // Torque of f about a centre: (-a n) x f, with a the centre's lever arm.
+      const double cx = uy * c.fz - uz * c.fy, cy = uz * c.fx - ux * c.fz, cz = ux * c.fy - uy * c.fx;
+      tix[k] = -ai * cx;
+      tiy[k] = -ai * cy;
+      tiz[k] = -ai * cz;
+      tjx[k] = -aj * cx;
+      tjy[k] = -aj * cy;
+      tjz[k] = -aj * cz;
+      if constexpr (ViscousLaw) {
+        dfx[k] = c.dx;
+        dfy[k] = c.dy;
+        dfz[k] = c.dz;
+        const double ex = uy * c.dz - uz * c.dy, ey = uz * c.dx - ux * c.dz, ez = ux * c.dy - uy * c.dx;
+        dtix[k] = -ai * ex;
+        dtiy[k] = -ai * ey;
+        dtiz[k] = -ai * ez;
+        dtjx[k] = -aj * ex;
+        dtjy[k] = -aj * ey;
+        dtjz[k] = -aj * ez;
+      }
+      nx[k] = ux;
+      ny[k] = uy;
+      nz[k] = uz;
+      arm_i[k] = ai;
+      normal_force[k] = c.normal_force;
+      slip[k] = c.slip_energy;
+      stored[k] = c.stored_energy;
+      overlap_fraction[k] = overlap / std::min(ri[k], rj[k]);
+    }
+  }
+};
+
+}  // namespace pressdem
