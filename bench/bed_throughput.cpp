@@ -37,14 +37,23 @@ int main(int argc, char** argv) {
   for (int threads : thread_counts) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
+    PhaseTimes split;  // summed over the timed steps of all runs
+    double particle_steps = 0.0;
     for (int r = 0; r < repeats; ++r) {
       const double rss_before = resident_bytes();
       bench::Bed bed = bench::make_bed(nx, ny, nz);
       Simulation sim(bed.config, std::move(bed.particles), std::move(bed.walls));
       sim.initialise();
       sim.run(200);
+      const PhaseTimes before = sim.phase_times();
       const auto t0 = std::chrono::steady_clock::now();
       sim.run(static_cast<std::uint64_t>(steps));
+      const PhaseTimes& after = sim.phase_times();
+      split.neighbours += after.neighbours - before.neighbours;
+      split.pair_contacts += after.pair_contacts - before.pair_contacts;
+      split.wall_contacts += after.wall_contacts - before.wall_contacts;
+      split.integration += after.integration - before.integration;
+      particle_steps += static_cast<double>(sim.particles().size()) * steps;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double rate = static_cast<double>(sim.particles().size()) * steps / seconds;
       rates.push_back(rate);
@@ -64,6 +73,10 @@ int main(int argc, char** argv) {
                 "%.1f ns per particle-step\n",
                 nx, ny, nz, threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats,
                 1e9 / rates[rates.size() / 2]);
+    const double per = 1e9 / particle_steps;
+    std::printf("  cost per particle-step (ns): neighbours %.1f, particle contacts %.1f, wall contacts %.1f, "
+                "integration %.1f\n",
+                split.neighbours * per, split.pair_contacts * per, split.wall_contacts * per, split.integration * per);
   }
   return 0;
 }

@@ -40,6 +40,8 @@ class NeighbourList {
   /// Entries in which particle j is the partner: reverse_entry[reverse_offset[j] .. reverse_offset[j+1]).
   std::vector<std::uint32_t> reverse_offset{0};
   std::vector<std::uint32_t> reverse_entry;
+  /// Position of entry e in the reverse lists: reverse_entry[reverse_slot[e]] == e.
+  std::vector<std::uint32_t> reverse_slot;
   /// Positions at the last build (m).
   std::vector<Vec3> reference_position;
 

@@ -341,7 +341,8 @@ void Simulation::compute_pair_contacts_as() {
     PairBatch& batch = pair_batches_[thread];
     BlockSums s;
     // Evaluates the batch, then books its lanes in list order: each row's share onto its own
-    // force and torque, the partner's share into the entry's term (summed in the gather).
+    // force and torque, the partner's share into the entry's record at its reverse slot (summed in
+    // the gather).
     auto flush = [&]() __attribute__((noinline)) {
       if (law_viscous) batch.evaluate<true>(law, dt);
       else batch.evaluate<false>(law, dt);
@@ -353,18 +354,19 @@ void Simulation::compute_pair_contacts_as() {
           const std::uint32_t e = batch.entry[k];
           nl.shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
           const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
-          pair_terms_[e] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
+          const std::uint32_t slot = nl.reverse_slot[e];
+          pair_terms_[slot] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
           f += fk;
           tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
           if constexpr (Viscous) {
             if (law_viscous) {
-              pair_dashpot_force_[e] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
-              pair_dashpot_torque_[e] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
-              dashpot_force_[i] += pair_dashpot_force_[e];
+              pair_dashpot_force_[slot] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
+              pair_dashpot_torque_[slot] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
+              dashpot_force_[i] += pair_dashpot_force_[slot];
               dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
             } else {
-              pair_dashpot_force_[e].setZero();
-              pair_dashpot_torque_[e].setZero();
+              pair_dashpot_force_[slot].setZero();
+              pair_dashpot_torque_[slot].setZero();
             }
           }
           s.spring += batch.stored[k];
@@ -399,10 +401,11 @@ void Simulation::compute_pair_contacts_as() {
         const double dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
           nl.shear[e].setZero();
-          pair_terms_[e] = PairTerm{};
+          const std::uint32_t slot = nl.reverse_slot[e];
+          pair_terms_[slot] = PairTerm{};
           if constexpr (Viscous) {
-            pair_dashpot_force_[e].setZero();
-            pair_dashpot_torque_[e].setZero();
+            pair_dashpot_force_[slot].setZero();
+            pair_dashpot_torque_[slot].setZero();
           }
           continue;
         }
@@ -475,7 +478,7 @@ void Simulation::gather_and_finish_as(bool kick) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
       for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-        const PairTerm& t = pair_terms_[nl.reverse_entry[k]];
+        const PairTerm& t = pair_terms_[k];
         f -= t.force;
         tq += t.partner_torque;
       }
@@ -492,9 +495,8 @@ void Simulation::gather_and_finish_as(bool kick) {
           fd = dashpot_force_[i];
           md = dashpot_torque_[i];
           for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-            const std::uint32_t e = nl.reverse_entry[k];
-            fd -= pair_dashpot_force_[e];
-            md += pair_dashpot_torque_[e];
+            fd -= pair_dashpot_force_[k];
+            md += pair_dashpot_torque_[k];
           }
         }
         s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);

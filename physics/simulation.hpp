@@ -157,15 +157,16 @@ class Simulation {
 
   std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
   /// What one neighbour-list entry contributes to its two particles in the current step.
-  /// The row particle's share is added to its force and torque in the pair loop itself.
+  /// The row particle's share is added to its force and torque in the pair loop itself. Records are
+  /// stored in reverse-list order (NeighbourList::reverse_slot), so the gather reads them contiguously.
   struct PairTerm {
     Vec3 force = Vec3::Zero();           ///< on the row particle (N); the partner gets -force
     Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
   std::vector<PairTerm> pair_terms_;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
-  std::vector<Vec3> pair_dashpot_force_;        ///< per entry, viscous model only: dashpot part of the force (N)
-  std::vector<Vec3> pair_dashpot_torque_;       ///< per entry, viscous model only: its torque on the partner
+  std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous model only: dashpot part of the force (N)
+  std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous model only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
                                                 ///< and of its own list row (N)
   std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)

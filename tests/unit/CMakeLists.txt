@@ -17,3 +17,8 @@ add_dependencies(unit_scene_errors pressdem)
 target_compile_definitions(unit_scene_errors PRIVATE PRESSDEM_BINARY="$<TARGET_FILE:pressdem>")
 ## Two OpenMP threads on a shared machine: let idle threads sleep instead of spinning.
 set_tests_properties(unit_neighbour_list PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+pressdem_add_test(unit_pair_batch
+  SOURCES test_pair_batch.cpp
+  LABELS unit
+  LIBS pressdem_physics)

@@ -60,6 +60,7 @@ std::set<IdPair> checked_list_pairs(const NeighbourList& nl, const ParticleStore
       const std::uint32_t e = nl.reverse_entry[k];
       REQUIRE(e < nl.partner.size());
       REQUIRE(nl.partner[e] == j);
+      REQUIRE(nl.reverse_slot[e] == k);
       ++seen_in_reverse[e];
     }
   for (int c : seen_in_reverse) REQUIRE(c == 1);

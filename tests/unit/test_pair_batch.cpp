@@ -1,0 +1,148 @@
+/// PairBatch (the vectorised pair kernel of the step loop) against the contact law evaluated one
+/// contact at a time with Eigen vectors, on random contacts: sticking, sliding, with and without
+/// history, viscous and not. A brute-force cross-check of the SIMD path.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "physics/pair_batch.hpp"
+
+using namespace pressdem;
+
+namespace {
+
+struct Contact {
+  Vec3 xi, xj, vi, vj, wi, wj, shear;
+  double ri, rj, mi, mj;
+};
+
+Contact random_contact(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto vec = [&](double scale) -> Vec3 { return Vec3(u(rng), u(rng), u(rng)) * scale; };
+  Contact c;
+  c.ri = 0.0035 * (1.0 + 0.3 * u(rng));
+  c.rj = 0.0035 * (1.0 + 0.3 * u(rng));
+  c.mi = 500.0 * 4.0 / 3.0 * M_PI * c.ri * c.ri * c.ri;
+  c.mj = 500.0 * 4.0 / 3.0 * M_PI * c.rj * c.rj * c.rj;
+  c.xi = vec(0.01);
+  const Vec3 dir = vec(1.0).normalized();
+  c.xj = c.xi - dir * (c.ri + c.rj) * (1.0 - 0.05 * (0.5 + 0.5 * u(rng)));  // overlap up to 5 % of the reach
+  c.vi = vec(0.3);
+  c.vj = vec(0.3);
+  c.wi = vec(50.0);
+  c.wj = vec(50.0);
+  // Tangential history: none, small (sticking) or large (sliding), not exactly in the tangent plane.
+  const double pick = u(rng);
+  c.shear = pick < -0.3 ? Vec3(Vec3::Zero()) : vec(pick < 0.3 ? 1e-6 : 1e-4);
+  return c;
+}
+
+/// The same contact evaluated with Eigen, as the step loop did before batching.
+struct Reference {
+  ContactResult res;
+  Vec3 shear, torque_i, torque_j;
+  double fraction;
+};
+
+Reference reference(const LinearContactLaw& law, const Contact& c, double dt) {
+  const Vec3 d = c.xi - c.xj;
+  const double dist = d.norm();
+  const Vec3 n = d / dist;
+  const double overlap = c.ri + c.rj - dist;
+  const double ai = c.ri - 0.5 * overlap, aj = c.rj - 0.5 * overlap;
+  const Vec3 vrel = c.vi - c.vj - (ai * c.wi + aj * c.wj).cross(n);
+  Reference r;
+  r.shear = c.shear;
+  r.res = law.evaluate({n, overlap, vrel, c.mi * c.mj / (c.mi + c.mj)}, r.shear, dt);
+  r.torque_i = (-ai * n).cross(r.res.force);
+  r.torque_j = (-aj * n).cross(r.res.force);
+  r.fraction = overlap / std::min(c.ri, c.rj);
+  return r;
+}
+
+/// Agreement asked for, relative to each quantity's scale. The two codes place fused multiply-adds
+/// differently, and the overlap r_i + r_j - |x_i - x_j| loses digits: its rounding error is about
+/// 1e-16 of the reach, so the force of a contact at 1e-4 relative overlap is good to about 1e-12.
+/// A wrong formula is off by order one.
+constexpr double kTol = 1e-10;
+
+/// |a - b| relative to `scale`.
+double off(double a, double b, double scale) { return std::abs(a - b) / scale; }
+
+void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const double dt = 2e-5;
+  PairBatch batch;
+  std::vector<Contact> contacts;
+  for (int k = 0; k < 53; ++k) {  // not a multiple of the vector width: the remainder loop is used too
+    const Contact c = random_contact(rng);
+    contacts.push_back(c);
+    const int lane = batch.count++;
+    const Vec3 d = c.xi - c.xj, v = c.vi - c.vj;
+    batch.dx[lane] = d.x(), batch.dy[lane] = d.y(), batch.dz[lane] = d.z();
+    batch.ri[lane] = c.ri, batch.rj[lane] = c.rj;
+    batch.vx[lane] = v.x(), batch.vy[lane] = v.y(), batch.vz[lane] = v.z();
+    batch.wix[lane] = c.wi.x(), batch.wiy[lane] = c.wi.y(), batch.wiz[lane] = c.wi.z();
+    batch.wjx[lane] = c.wj.x(), batch.wjy[lane] = c.wj.y(), batch.wjz[lane] = c.wj.z();
+    batch.meff[lane] = c.mi * c.mj / (c.mi + c.mj);
+    batch.sx[lane] = c.shear.x(), batch.sy[lane] = c.shear.y(), batch.sz[lane] = c.shear.z();
+  }
+  if (law.viscous_ratio > 0.0) batch.evaluate<true>(law, dt);
+  else batch.evaluate<false>(law, dt);
+
+  int sliding = 0;
+  for (int k = 0; k < batch.count; ++k) {
+    const Reference r = reference(law, contacts[k], dt);
+    sliding += r.res.sliding;
+    // Scales: the contact's force magnitude, its torque magnitude, its shear and energies.
+    const double f = r.res.force.norm(), t = std::max(r.torque_i.norm(), r.torque_j.norm());
+    const double s = std::max(r.shear.norm(), 1e-30);
+    const double e = std::max({r.res.stored_energy, std::abs(r.res.slip_energy), 1e-30});
+    INFO("lane " << k << (r.res.sliding ? " (sliding)" : " (sticking)"));
+    CHECK(off(batch.fx[k], r.res.force.x(), f) < kTol);
+    CHECK(off(batch.fy[k], r.res.force.y(), f) < kTol);
+    CHECK(off(batch.fz[k], r.res.force.z(), f) < kTol);
+    CHECK(off(batch.tix[k], r.torque_i.x(), t) < kTol);
+    CHECK(off(batch.tiy[k], r.torque_i.y(), t) < kTol);
+    CHECK(off(batch.tiz[k], r.torque_i.z(), t) < kTol);
+    CHECK(off(batch.tjx[k], r.torque_j.x(), t) < kTol);
+    CHECK(off(batch.tjy[k], r.torque_j.y(), t) < kTol);
+    CHECK(off(batch.tjz[k], r.torque_j.z(), t) < kTol);
+    CHECK(off(batch.sx[k], r.shear.x(), s) < kTol);
+    CHECK(off(batch.sy[k], r.shear.y(), s) < kTol);
+    CHECK(off(batch.sz[k], r.shear.z(), s) < kTol);
+    CHECK(off(batch.normal_force[k], r.res.normal_force, f) < kTol);
+    CHECK(off(batch.stored[k], r.res.stored_energy, e) < kTol);
+    CHECK(off(batch.slip[k], r.res.slip_energy, e) < kTol);
+    CHECK(batch.overlap_fraction[k] == Approx(r.fraction).epsilon(kTol));
+    if (law.viscous_ratio > 0.0) {
+      CHECK(off(batch.dfx[k], r.res.dashpot_force.x(), f) < kTol);
+      CHECK(off(batch.dfy[k], r.res.dashpot_force.y(), f) < kTol);
+      CHECK(off(batch.dfz[k], r.res.dashpot_force.z(), f) < kTol);
+    }
+  }
+  // The random set holds both regimes, so both branches of the law were compared.
+  CHECK(sliding > 5);
+  CHECK(sliding < batch.count - 5);
+}
+
+}  // namespace
+
+TEST_CASE("the batched pair kernel equals the contact law contact by contact", "[unit][contact]") {
+  LinearContactLaw law;
+  law.kn = 2000.0;
+  law.ks = 2000.0;
+  law.friction = 0.3;
+  SECTION("elastic-frictional") { check_batch(law, 11); }
+  SECTION("viscous dashpots") {
+    law.viscous_ratio = 0.2;
+    check_batch(law, 12);
+  }
+  SECTION("viscous, pulling allowed") {
+    law.viscous_ratio = 0.9;
+    law.allow_pulling = true;
+    check_batch(law, 13);
+  }
+}
