@@ -41,6 +41,9 @@ particles:
       z_range: [0.0, 0.350]
       helix_z_range: [0.0, 0.300]
       pitch: 0.050
+neighbours:
+  skin: 0.0005              # m, as the LIGGGHTS peer run: fast balls (up to 0.6 m/s) rebuild a
+                            # 0.2 mm list every 25 steps
 time:
   dt: 1.0e-5                # s, as the LIGGGHTS peer run (0.41 dt_crit for 2 mm balls)
   duration: 0.1             # s
