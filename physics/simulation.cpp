@@ -67,6 +67,7 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
 
 void Simulation::initialise() {
   neighbours_.build(particles_);
+  slot_active_.clear();
   update_wall_candidates();
   wall_pose_at_build_.clear();
   for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
@@ -324,6 +325,12 @@ void Simulation::compute_pair_contacts_as() {
     pair_dashpot_force_.resize(entries);
     pair_dashpot_torque_.resize(entries);
   }
+  // After a rebuild the slots mean other pairs: mark them all active once, so that every
+  // non-touching entry has its record and history cleared in this step.
+  if (nl.rebuild_count() != slots_built_ || slot_active_.size() != entries) {
+    slot_active_.assign(entries, 1);
+    slots_built_ = nl.rebuild_count();
+  }
   const std::size_t blocks = block_count(n);
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(blocks, BlockSums{});
@@ -356,6 +363,7 @@ void Simulation::compute_pair_contacts_as() {
           const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
           const std::uint32_t slot = nl.reverse_slot[e];
           pair_terms_[slot] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
+          slot_active_[slot] = 1;
           f += fk;
           tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
           if constexpr (Viscous) {
@@ -400,12 +408,16 @@ void Simulation::compute_pair_contacts_as() {
         const double reach = ri + rj;
         const double dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
-          nl.shear[e].setZero();
+          // Apart: history and record are cleared once, when the contact ends (or after a rebuild).
           const std::uint32_t slot = nl.reverse_slot[e];
-          pair_terms_[slot] = PairTerm{};
-          if constexpr (Viscous) {
-            pair_dashpot_force_[slot].setZero();
-            pair_dashpot_torque_[slot].setZero();
+          if (slot_active_[slot]) {
+            slot_active_[slot] = 0;
+            nl.shear[e].setZero();
+            pair_terms_[slot] = PairTerm{};
+            if constexpr (Viscous) {
+              pair_dashpot_force_[slot].setZero();
+              pair_dashpot_torque_[slot].setZero();
+            }
           }
           continue;
         }
@@ -478,6 +490,7 @@ void Simulation::gather_and_finish_as(bool kick) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
       for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+        if (!slot_active_[k]) continue;  // its record is zero
         const PairTerm& t = pair_terms_[k];
         f -= t.force;
         tq += t.partner_torque;
@@ -558,7 +571,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(slot_active_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {
@@ -653,6 +666,7 @@ void Simulation::restore_state(const SimulationState& s) {
   }
   neighbours_ = NeighbourList(config_.skin);
   neighbours_.build(particles_);
+  slot_active_.clear();  // a new list: every slot is treated as active in the next step
   // Put each pair's tangential history back on its (new) list entry, by id.
   std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> by_low(particles_.size());
   for (const PairHistoryRecord& r : s.pair_history) {

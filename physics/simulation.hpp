@@ -165,6 +165,9 @@ class Simulation {
   };
   std::vector<PairTerm> pair_terms_;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
+  /// Per reverse slot: 1 while its record may be non-zero (the pair touched in the last step).
+  std::vector<std::uint8_t> slot_active_;
+  std::size_t slots_built_ = SIZE_MAX;          ///< the list rebuild that slot_active_ belongs to
   std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous model only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous model only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
