@@ -42,8 +42,8 @@ void print_derived(const pressdem::Scene& s) {
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
   // Store, wall histories, neighbour entries (about 7 per ball: partner, shear, force record,
-  // reverse index) and the cell grid; Simulation::memory_bytes() counts a running scene exactly.
-  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 7 * (4 + 24 + 48 + 4) + 12;
+  // reverse slot, contact flag) and the cell grid; Simulation::memory_bytes() counts a running scene exactly.
+  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 7 * (4 + 24 + 48 + 4 + 1) + 12;
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  particles          %zu\n", s.particles.size());
   std::printf("  total mass         %.6g kg\n", mass);

@@ -91,17 +91,13 @@ void NeighbourList::build(const ParticleStore& particles) {
   reverse_offset.assign(n + 1, 0);
   for (std::uint32_t j : partner) ++reverse_offset[j + 1];
   for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
-  reverse_entry.resize(partner.size());
   reverse_slot.resize(partner.size());
   std::vector<std::uint32_t> fill(reverse_offset.begin(), reverse_offset.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) {
-      const std::uint32_t k = fill[partner[e]]++;
-      reverse_entry[k] = e;
-      reverse_slot[e] = k;
-    }
+    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) reverse_slot[e] = fill[partner[e]]++;
 
   shear.assign(partner.size(), Vec3::Zero());
+  touching.assign(partner.size(), 1);
   carry_history(particles, old_row_id, old_partner_id, old_shear);
   reference_position = particles.position;
   previous_id_ = particles.id;
@@ -155,7 +151,7 @@ std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore& partic
 
 std::size_t NeighbourList::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_entry) + held(reverse_slot) +
+  return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
          held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
          held(grid_.particle_cell);
 }

@@ -37,11 +37,13 @@ class NeighbourList {
   std::vector<std::uint32_t> partner;
   /// Tangential spring displacement of the row particle relative to the partner (m), per entry.
   std::vector<Vec3> shear;
-  /// Entries in which particle j is the partner: reverse_entry[reverse_offset[j] .. reverse_offset[j+1]).
+  /// Reverse lists: the entries in which particle j is the partner own the slots
+  /// reverse_offset[j] .. reverse_offset[j+1], in increasing row order; entry e owns slot reverse_slot[e].
   std::vector<std::uint32_t> reverse_offset{0};
-  std::vector<std::uint32_t> reverse_entry;
-  /// Position of entry e in the reverse lists: reverse_entry[reverse_slot[e]] == e.
   std::vector<std::uint32_t> reverse_slot;
+  /// Per reverse slot: 1 while the pair may be in contact, so that its contact record may be
+  /// non-zero. build() sets every slot; the contact loop clears a slot when its pair is apart.
+  std::vector<std::uint8_t> touching;
   /// Positions at the last build (m).
   std::vector<Vec3> reference_position;
 

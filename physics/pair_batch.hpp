@@ -70,25 +70,17 @@ struct PairBatch {
       fx[k] = c.fx;
       fy[k] = c.fy;
       fz[k] = c.fz;
-      // Torque of f about a centre: (-a n) x f, with a the centre's lever arm.
-      const double cx = uy * c.fz - uz * c.fy, cy = uz * c.fx - ux * c.fz, cz = ux * c.fy - uy * c.fx;
-      tix[k] = -ai * cx;
-      tiy[k] = -ai * cy;
-      tiz[k] = -ai * cz;
-      tjx[k] = -aj * cx;
-      tjy[k] = -aj * cy;
-      tjz[k] = -aj * cz;
+      // Torques of a force g about the two centres: (-a n) x g, with a the centre's lever arm.
+      auto torques = [&](double gx, double gy, double gz, Lanes& ix, Lanes& iy, Lanes& iz, Lanes& jx, Lanes& jy,
+                         Lanes& jz) {
+        const double cx = uy * gz - uz * gy, cy = uz * gx - ux * gz, cz = ux * gy - uy * gx;
+        ix[k] = -ai * cx, iy[k] = -ai * cy, iz[k] = -ai * cz;
+        jx[k] = -aj * cx, jy[k] = -aj * cy, jz[k] = -aj * cz;
+      };
+      torques(c.fx, c.fy, c.fz, tix, tiy, tiz, tjx, tjy, tjz);
       if constexpr (ViscousLaw) {
-        dfx[k] = c.dx;
-        dfy[k] = c.dy;
-        dfz[k] = c.dz;
-        const double ex = uy * c.dz - uz * c.dy, ey = uz * c.dx - ux * c.dz, ez = ux * c.dy - uy * c.dx;
-        dtix[k] = -ai * ex;
-        dtiy[k] = -ai * ey;
-        dtiz[k] = -ai * ez;
-        dtjx[k] = -aj * ex;
-        dtjy[k] = -aj * ey;
-        dtjz[k] = -aj * ez;
+        dfx[k] = c.dx, dfy[k] = c.dy, dfz[k] = c.dz;
+        torques(c.dx, c.dy, c.dz, dtix, dtiy, dtiz, dtjx, dtjy, dtjz);
       }
       nx[k] = ux;
       ny[k] = uy;

@@ -67,7 +67,6 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
 
 void Simulation::initialise() {
   neighbours_.build(particles_);
-  slot_active_.clear();
   update_wall_candidates();
   wall_pose_at_build_.clear();
   for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
@@ -180,8 +179,7 @@ void Simulation::compute_wall_contacts() {
   std::vector<WallLoad>& loads = block_loads_;
   loads.assign(blocks * nw, WallLoad{});
   const LinearContactLaw& law = config_.wall_contact;
-  const bool law_viscous = law.viscous_ratio > 0.0;
-  const bool viscous = law_viscous || config_.particle_contact.viscous_ratio > 0.0;
+  const bool viscous = law.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
   if (viscous) {
     dashpot_force_.resize(n);
     dashpot_torque_.resize(n);
@@ -199,16 +197,8 @@ void Simulation::compute_wall_contacts() {
     const std::size_t end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = b * kBlock; i < end; ++i) {
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fd = Vec3::Zero(), td = Vec3::Zero();
-      std::uint32_t mask = wall_candidates_[i];
-      if (mask == 0) {  // histories were cleared when the mask became empty
-        p.force[i] = f;
-        p.torque[i] = tq;
-        if (viscous) {
-          dashpot_force_[i] = fd;
-          dashpot_torque_[i] = td;
-        }
-        continue;
-      }
+      const std::uint32_t candidates = wall_candidates_[i];
+      std::uint32_t mask = candidates;
       WallHistory& history = p.wall_history[i];
       unsigned touched = 0;
       const double r = p.radius[i];
@@ -236,9 +226,7 @@ void Simulation::compute_wall_contacts() {
           const double arm = r - 0.5 * overlap;
           const Vec3 wall_velocity = pose.velocity_at(sp.point);
           const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
-          const ContactKinematics k{nrm, overlap, vrel, p.mass[i]};
-          const ContactResult res =
-              law_viscous ? law.evaluate_as<true>(k, shear, dt) : law.evaluate_as<false>(k, shear, dt);
+          const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
           f += res.force;
           tq += (-arm * nrm).cross(res.force);
           WallLoad& load = block_loads[w];
@@ -265,7 +253,8 @@ void Simulation::compute_wall_contacts() {
                                         res.normal_force, res.slip_energy});
         });
       }
-      for (int k = 0; k < kWallSlots; ++k)
+      // A ball without candidates had its histories cleared when its mask emptied.
+      for (int k = 0; k < kWallSlots && candidates; ++k)
         if (!(touched & (1u << k)) && history[k].key >= 0) {
           history[k].key = -1;
           history[k].shear.setZero();
@@ -309,8 +298,7 @@ void Simulation::compute_wall_contacts() {
 }
 
 void Simulation::compute_pair_contacts() {
-  const bool viscous = config_.particle_contact.viscous_ratio > 0.0 || config_.wall_contact.viscous_ratio > 0.0;
-  if (viscous) compute_pair_contacts_as<true>();
+  if (config_.particle_contact.viscous_ratio > 0.0) compute_pair_contacts_as<true>();
   else compute_pair_contacts_as<false>();
 }
 
@@ -325,18 +313,11 @@ void Simulation::compute_pair_contacts_as() {
     pair_dashpot_force_.resize(entries);
     pair_dashpot_torque_.resize(entries);
   }
-  // After a rebuild the slots mean other pairs: mark them all active once, so that every
-  // non-touching entry has its record and history cleared in this step.
-  if (nl.rebuild_count() != slots_built_ || slot_active_.size() != entries) {
-    slot_active_.assign(entries, 1);
-    slots_built_ = nl.rebuild_count();
-  }
   const std::size_t blocks = block_count(n);
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(blocks, BlockSums{});
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
-  const bool law_viscous = law.viscous_ratio > 0.0;
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
 
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
@@ -351,8 +332,7 @@ void Simulation::compute_pair_contacts_as() {
     // force and torque, the partner's share into the entry's record at its reverse slot (summed in
     // the gather).
     auto flush = [&]() __attribute__((noinline)) {
-      if (law_viscous) batch.evaluate<true>(law, dt);
-      else batch.evaluate<false>(law, dt);
+      batch.evaluate<Viscous>(law, dt);
       for (int k = 0; k < batch.count;) {
         // One run of lanes of the same row: its force and torque are summed in registers.
         const std::uint32_t i = batch.row[k];
@@ -363,19 +343,14 @@ void Simulation::compute_pair_contacts_as() {
           const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
           const std::uint32_t slot = nl.reverse_slot[e];
           pair_terms_[slot] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
-          slot_active_[slot] = 1;
+          nl.touching[slot] = 1;
           f += fk;
           tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
           if constexpr (Viscous) {
-            if (law_viscous) {
-              pair_dashpot_force_[slot] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
-              pair_dashpot_torque_[slot] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
-              dashpot_force_[i] += pair_dashpot_force_[slot];
-              dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
-            } else {
-              pair_dashpot_force_[slot].setZero();
-              pair_dashpot_torque_[slot].setZero();
-            }
+            pair_dashpot_force_[slot] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
+            pair_dashpot_torque_[slot] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
+            dashpot_force_[i] += pair_dashpot_force_[slot];
+            dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
           }
           s.spring += batch.stored[k];
           s.slip += batch.slip[k];
@@ -410,8 +385,8 @@ void Simulation::compute_pair_contacts_as() {
         if (dist2 >= reach * reach) {
           // Apart: history and record are cleared once, when the contact ends (or after a rebuild).
           const std::uint32_t slot = nl.reverse_slot[e];
-          if (slot_active_[slot]) {
-            slot_active_[slot] = 0;
+          if (nl.touching[slot]) {
+            nl.touching[slot] = 0;
             nl.shear[e].setZero();
             pair_terms_[slot] = PairTerm{};
             if constexpr (Viscous) {
@@ -480,6 +455,7 @@ void Simulation::gather_and_finish_as(bool kick) {
   const Vec3 g = config_.gravity;
   const double quarter_dt2 = 0.25 * dt * dt;
   const double g2 = g.squaredNorm();
+  const bool pair_dashpots = config_.particle_contact.viscous_ratio > 0.0;
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -490,7 +466,7 @@ void Simulation::gather_and_finish_as(bool kick) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
       for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-        if (!slot_active_[k]) continue;  // its record is zero
+        if (!nl.touching[k]) continue;  // its record is zero
         const PairTerm& t = pair_terms_[k];
         f -= t.force;
         tq += t.partner_torque;
@@ -507,10 +483,11 @@ void Simulation::gather_and_finish_as(bool kick) {
         } else {
           fd = dashpot_force_[i];
           md = dashpot_torque_[i];
-          for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
-            fd -= pair_dashpot_force_[k];
-            md += pair_dashpot_torque_[k];
-          }
+          if (pair_dashpots)  // the ball-ball law is viscous too
+            for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+              fd -= pair_dashpot_force_[k];
+              md += pair_dashpot_torque_[k];
+            }
         }
         s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);
         s.damp_forward += fd.dot(p.velocity[i] + dt * p.inv_mass[i] * f) +
@@ -525,18 +502,17 @@ void Simulation::gather_and_finish_as(bool kick) {
       const Vec3 a = p.inv_mass[i] * f;
       const Vec3 alpha_rot = p.inv_inertia[i] * tq;
       const double v2 = p.velocity[i].squaredNorm();
-      const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];  // solid sphere (kg m^2)
-      const double rotation = 0.5 * inertia * (p.omega[i].squaredNorm() - quarter_dt2 * alpha_rot.squaredNorm());
+      const double rotation = 0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - quarter_dt2 * alpha_rot.squaredNorm());
       s.kinetic_t += 0.5 * p.mass[i] * (v2 - quarter_dt2 * a.squaredNorm());
       s.kinetic_r += rotation;
       // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
       // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
-      s.guard_kinetic += p.mass[i] * (2.0 * a.dot(g) - g2);
+      s.gravity_correction += p.mass[i] * (2.0 * a.dot(g) - g2);
       s.potential -= p.mass[i] * g.dot(p.position[i]);
       probe += p.position[i].sum();
     }
     // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
-    if (!std::isfinite(0.0 * probe + s.kinetic_t + s.kinetic_r + s.guard_kinetic))
+    if (!std::isfinite(0.0 * probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
       for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
         if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
               p.force[i].allFinite() && p.torque[i].allFinite()))
@@ -550,7 +526,7 @@ void Simulation::gather_and_finish_as(bool kick) {
     total.potential += sums[b].potential;
     total.damp_back += sums[b].damp_back;
     total.damp_forward += sums[b].damp_forward;
-    total.guard_kinetic += sums[b].guard_kinetic;
+    total.gravity_correction += sums[b].gravity_correction;
     if (total.nonfinite == UINT32_MAX) total.nonfinite = sums[b].nonfinite;
   }
   ledger_.kinetic_translation = total.kinetic_t;
@@ -563,7 +539,7 @@ void Simulation::gather_and_finish_as(bool kick) {
   }
   previous_damping_power_forward_ = total.damp_forward;
   previous_wall_dashpot_power_ = wall_dashpot_power_;
-  guard_kinetic_ = total.kinetic_t + total.kinetic_r + 0.5 * quarter_dt2 * total.guard_kinetic;
+  guard_kinetic_ = total.kinetic_t + total.kinetic_r + 0.5 * quarter_dt2 * total.gravity_correction;
   nonfinite_id_ = total.nonfinite;
 }
 
@@ -571,7 +547,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(slot_active_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {
@@ -666,7 +642,6 @@ void Simulation::restore_state(const SimulationState& s) {
   }
   neighbours_ = NeighbourList(config_.skin);
   neighbours_.build(particles_);
-  slot_active_.clear();  // a new list: every slot is treated as active in the next step
   // Put each pair's tangential history back on its (new) list entry, by id.
   std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> by_low(particles_.size());
   for (const PairHistoryRecord& r : s.pair_history) {

@@ -115,8 +115,8 @@ class Simulation {
   struct BlockSums {
     double spring = 0, slip = 0;
     double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
-    double guard_kinetic = 0;      ///< sum of m (2 a.g - g^2): corrects the time-centred kinetic energy to
-                                   ///< leave gravity's acceleration out (kg m^2/s^4)
+    double gravity_correction = 0; ///< sum of m (2 a.g - g^2): corrects the time-centred kinetic energy to
+                                   ///< leave gravity's acceleration out (kg m^2/s^4), for the guard
     double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
     double overlap = 0;
     std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
@@ -165,11 +165,8 @@ class Simulation {
   };
   std::vector<PairTerm> pair_terms_;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
-  /// Per reverse slot: 1 while its record may be non-zero (the pair touched in the last step).
-  std::vector<std::uint8_t> slot_active_;
-  std::size_t slots_built_ = SIZE_MAX;          ///< the list rebuild that slot_active_ belongs to
-  std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous model only: dashpot part of the force (N)
-  std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous model only: its torque on the partner
+  std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous ball-ball law only: dashpot part of the force (N)
+  std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous ball-ball law only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
                                                 ///< and of its own list row (N)
   std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)

@@ -96,13 +96,21 @@ def cover_pressure(h5, folder, written):
     return None
 
 
-def axial_profile(h5, folder, written, path, file_name, quantity):
+def window_statistics(h5, path):
+    """Windows of `path` as (rows, mean, std, unit), mean and std scaled to a display unit; None if absent."""
     rows = window_rows(h5, path)
     if rows is None:
-        return f"no {path}"
+        return None
     mean, std = mean_std(rows[()])
     factor, unit = display_unit(mean, unit_of(rows))
-    mean, std = mean / factor, std / factor
+    return rows, mean / factor, std / factor, unit
+
+
+def axial_profile(h5, folder, written, path, file_name, quantity):
+    windows = window_statistics(h5, path)
+    if windows is None:
+        return f"no {path}"
+    rows, mean, std, unit = windows
     edges = h5["bin_edges"][()] if "bin_edges" in h5 else None
     if edges is not None and len(edges) == len(mean) + 1:
         x = 0.5 * (edges[:-1] + edges[1:]) * 1e3
@@ -123,12 +131,10 @@ def axial_profile(h5, folder, written, path, file_name, quantity):
 
 
 def sector_profile(h5, folder, written, path, file_name, quantity):
-    rows = window_rows(h5, path)
-    if rows is None:
+    windows = window_statistics(h5, path)
+    if windows is None:
         return f"no {path}"
-    mean, std = mean_std(rows[()])
-    factor, unit = display_unit(mean, unit_of(rows))
-    mean, std = mean / factor, std / factor
+    rows, mean, std, unit = windows
     sectors = np.arange(1, len(mean) + 1)
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.bar(sectors, mean, yerr=std, capsize=3, label=f"mean over {rows.shape[0]} windows, ±1 std")

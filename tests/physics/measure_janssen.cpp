@@ -56,15 +56,6 @@ constexpr double kFillHeight = 0.230;
 constexpr int kBalls = 480;
 enum WallIndex { kCasing = 0, kBottom = 1, kTop = 2 };
 
-AnnularDisc disc(double z, int facing) {
-  AnnularDisc d;
-  d.z_c = z;
-  d.r_in = 0.0;
-  d.r_out = kCasingRadius;
-  d.facing = facing;
-  return d;
-}
-
 /// Axial stress (Pa, compressive > 0) across each plane z: see the file comment.
 void add_plane_stress(const Simulation& sim, const std::vector<double>& planes, std::vector<double>& sum) {
   const ParticleStore& p = sim.particles();
@@ -96,8 +87,8 @@ TEST_CASE("Janssen: the axial stress of a creeping column decays as exp(-4 mu_w 
   omp_set_num_threads(1);
   std::vector<Wall> walls(3);
   walls[kCasing].shape = Casing{kCasingRadius, -0.05, 0.30};
-  walls[kBottom].shape = disc(0.0, +1);
-  walls[kTop].shape = disc(kFillHeight, -1);
+  walls[kBottom].shape = AnnularDisc{0.0, 0.0, kCasingRadius, +1};  // full disc (r_in 0)
+  walls[kTop].shape = AnnularDisc{kFillHeight, 0.0, kCasingRadius, -1};
   ParticleStore particles;
   RandomFill fill;
   fill.region = AnnulusRegion{0.0, kCasingRadius, 0.0, kFillHeight};

@@ -37,15 +37,6 @@ struct Cylinder {
   double area;  ///< m^2, cover area pi R^2
 };
 
-AnnularDisc disc(double z, int facing) {
-  AnnularDisc d;
-  d.z_c = z;
-  d.r_in = 0.0;
-  d.r_out = kCasingRadius;
-  d.facing = facing;
-  return d;
-}
-
 /// Casing R = 20 mm from z = -0.05 to 0.25 m, a fixed bottom cover at z = 0 (facing +z) and the servo
 /// cover at the top of a loose random fill (facing -z, so opening moves it to +z: direction +1).
 /// Table 1 material: kn = ks = 2000 N/m, mu = 0.1, local damping 0.14, gravity 9.81 m/s^2 across the
@@ -55,9 +46,9 @@ Cylinder make_cylinder(double target_pressure) {
   walls[kCasing].name = "casing";
   walls[kCasing].shape = Casing{kCasingRadius, -0.05, 0.25};
   walls[kBottom].name = "bottom";
-  walls[kBottom].shape = disc(0.0, +1);
+  walls[kBottom].shape = AnnularDisc{0.0, 0.0, kCasingRadius, +1};  // full disc (r_in 0)
   walls[kTop].name = "servo";
-  walls[kTop].shape = disc(kFillHeight, -1);
+  walls[kTop].shape = AnnularDisc{kFillHeight, 0.0, kCasingRadius, -1};
   ParticleStore particles;
   RandomFill fill;
   fill.region = AnnulusRegion{0.0, kCasingRadius, 0.0, kFillHeight};

@@ -42,7 +42,13 @@ std::set<IdPair> checked_list_pairs(const NeighbourList& nl, const ParticleStore
   REQUIRE(nl.row_offset.back() == nl.partner.size());
   REQUIRE(nl.shear.size() == nl.partner.size());
   REQUIRE(nl.reverse_offset.size() == n + 1);
-  REQUIRE(nl.reverse_entry.size() == nl.partner.size());
+  REQUIRE(nl.reverse_slot.size() == nl.partner.size());
+  // The entry of each reverse slot (UINT32_MAX: none), from the list's entry -> slot map.
+  std::vector<std::uint32_t> reverse_entry(nl.partner.size(), UINT32_MAX);
+  for (std::uint32_t e = 0; e < nl.partner.size(); ++e) {
+    REQUIRE(nl.reverse_slot[e] < nl.partner.size());
+    reverse_entry[nl.reverse_slot[e]] = e;
+  }
   std::set<IdPair> out;
   std::vector<int> seen_in_reverse(nl.partner.size(), 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -57,7 +63,7 @@ std::set<IdPair> checked_list_pairs(const NeighbourList& nl, const ParticleStore
   }
   for (std::size_t j = 0; j < n; ++j)
     for (std::uint32_t k = nl.reverse_offset[j]; k < nl.reverse_offset[j + 1]; ++k) {
-      const std::uint32_t e = nl.reverse_entry[k];
+      const std::uint32_t e = reverse_entry[k];
       REQUIRE(e < nl.partner.size());
       REQUIRE(nl.partner[e] == j);
       REQUIRE(nl.reverse_slot[e] == k);
@@ -277,7 +283,7 @@ TEST_CASE("1 and 2 threads build identical lists", "[unit][neighbour]") {
   REQUIRE(one.row_offset == two.row_offset);
   REQUIRE(one.partner == two.partner);
   REQUIRE(one.reverse_offset == two.reverse_offset);
-  REQUIRE(one.reverse_entry == two.reverse_entry);
+  REQUIRE(one.reverse_slot == two.reverse_slot);
 }
 
 TEST_CASE("needs_rebuild trips exactly at half the skin", "[unit][neighbour]") {
