@@ -27,10 +27,13 @@ struct WallContactEvent {
 class ContactObserver {
  public:
   virtual ~ContactObserver() = default;
-  /// Called once per step before the force loops with the number of OpenMP threads that will report.
-  virtual void begin_step(int threads) = 0;
-  virtual void on_pair(int thread, const PairContactEvent& e) = 0;
-  virtual void on_wall(int thread, const WallContactEvent& e) = 0;
+  /// Called once per step before the force loops with the number of report lanes. Every event
+  /// comes with its lane (0 .. lanes-1), a fixed function of where the contact lies in the particle
+  /// storage, not of the thread: one thread at a time reports on a lane, so per-lane buffers need
+  /// no locks, and summing them in lane order gives the same result for every thread count.
+  virtual void begin_step(int lanes) = 0;
+  virtual void on_pair(int lane, const PairContactEvent& e) = 0;
+  virtual void on_wall(int lane, const WallContactEvent& e) = 0;
   /// Called after the force loops of the step; dt in s.
   virtual void end_step(double dt) = 0;
 };

@@ -16,21 +16,21 @@ bool PressMeasurements::needs_contacts() const noexcept {
   return settings_.casing_pressure || settings_.heat || settings_.helicoid_wall >= 0;
 }
 
-void PressMeasurements::begin_step(int threads) {
-  if (threads != threads_) {
-    threads_ = threads;
-    thread_buffers_.assign(stride_ * static_cast<std::size_t>(threads), 0.0);
+void PressMeasurements::begin_step(int lanes) {
+  if (lanes != lanes_) {
+    lanes_ = lanes;
+    lane_buffers_.assign(stride_ * static_cast<std::size_t>(lanes), 0.0);
   }
 }
 
-void PressMeasurements::on_pair(int thread, const PairContactEvent& e) {
+void PressMeasurements::on_pair(int lane, const PairContactEvent& e) {
   if (!settings_.heat || e.slip_energy == 0.0) return;
-  double* buf = thread_buffers_.data() + stride_ * thread;
+  double* buf = lane_buffers_.data() + stride_ * lane;
   buf[bins_ + settings_.bins.bin_of(e.point.z())] += e.slip_energy;
 }
 
-void PressMeasurements::on_wall(int thread, const WallContactEvent& e) {
-  double* buf = thread_buffers_.data() + stride_ * thread;
+void PressMeasurements::on_wall(int lane, const WallContactEvent& e) {
+  double* buf = lane_buffers_.data() + stride_ * lane;
   const int bin = settings_.bins.bin_of(e.point.z());
   if (settings_.heat) buf[bins_ + bin] += e.slip_energy;
   if (settings_.casing_pressure && e.wall == settings_.casing_wall) buf[bin] += e.normal_force;
@@ -44,8 +44,8 @@ void PressMeasurements::on_wall(int thread, const WallContactEvent& e) {
 }
 
 void PressMeasurements::end_step(double) {
-  for (int t = 0; t < threads_; ++t) {
-    double* buf = thread_buffers_.data() + stride_ * t;
+  for (int lane = 0; lane < lanes_; ++lane) {
+    double* buf = lane_buffers_.data() + stride_ * lane;
     for (int b = 0; b < bins_; ++b) {
       acc_.casing_force[b] += buf[b];
       acc_.heat[b] += buf[bins_ + b];

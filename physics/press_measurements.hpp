@@ -59,9 +59,9 @@ class PressMeasurements : public ContactObserver {
  public:
   explicit PressMeasurements(MeasurementSettings settings);
 
-  void begin_step(int threads) override;
-  void on_pair(int thread, const PairContactEvent& e) override;
-  void on_wall(int thread, const WallContactEvent& e) override;
+  void begin_step(int lanes) override;
+  void on_pair(int lane, const PairContactEvent& e) override;
+  void on_wall(int lane, const WallContactEvent& e) override;
   void end_step(double dt) override;
 
   /// Adds the wall loads of the step just taken; closes the window when it is full.
@@ -81,9 +81,9 @@ class PressMeasurements : public ContactObserver {
   void reset_accumulator(const Simulation& sim);
   MeasurementSettings settings_;
   int bins_ = 0, sectors_ = 0;
-  std::size_t stride_ = 0;                    ///< doubles per thread buffer
-  std::vector<double> thread_buffers_;        ///< [thread][casing bins | heat bins | sector force | sector heat]
-  int threads_ = 0;
+  std::size_t stride_ = 0;                    ///< doubles per lane buffer
+  std::vector<double> lane_buffers_;          ///< [lane][casing bins | heat bins | sector force | sector heat]
+  int lanes_ = 0;
   WindowAccumulator acc_;
   std::vector<WindowResult> windows_;
 };

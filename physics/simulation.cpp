@@ -19,6 +19,15 @@ constexpr std::size_t kBlock = 512;
 
 std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 
+/// The pair loop splits the particles into this many regions of consecutive storage slots, the same
+/// for every thread count (so sums keep their order), and hands whole regions to the threads. A pair
+/// whose two particles lie in one region is booked onto both at once; only a pair across regions
+/// leaves a record for the gather. Cell-sorted storage keeps most pairs inside a region.
+constexpr std::size_t kPairRegions = 16;
+
+/// First storage slot of pair region r (of kPairRegions) for n particles.
+std::size_t region_begin(std::size_t r, std::size_t n) { return r * n / kPairRegions; }
+
 double sign(double x) { return (x > 0.0) - (x < 0.0); }
 
 Vec3 local_damping(const Vec3& f, const Vec3& v, double alpha) {
@@ -67,9 +76,7 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
 
 void Simulation::initialise() {
   neighbours_.build(particles_);
-  update_wall_candidates();
-  wall_pose_at_build_.clear();
-  for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
+  after_list_build();
   compute_wall_contacts();
   compute_pair_contacts();
   gather_and_finish(false);
@@ -145,8 +152,28 @@ void Simulation::maintain_neighbours() {
   if (!resort && !neighbours_.needs_rebuild(particles_.position, wall_moved)) return;
   if (resort) particles_.permute(neighbours_.cell_order(particles_));
   neighbours_.build(particles_);
+  after_list_build();
+}
+
+void Simulation::after_list_build() {
   update_wall_candidates();
-  for (std::size_t k = 0; k < walls_.size(); ++k) wall_pose_at_build_[k] = walls_[k].motion;
+  index_cross_region_slots();
+  wall_pose_at_build_.clear();
+  for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
+}
+
+void Simulation::index_cross_region_slots() {
+  const auto& nl = neighbours_;
+  const std::size_t n = particles_.size();
+  std::vector<std::uint32_t>& end = reverse_cross_end_;
+  end.assign(nl.reverse_offset.begin(), nl.reverse_offset.end() - 1);
+  // A partner's reverse list runs in increasing row order, so the rows of earlier regions come first.
+  for (std::size_t r = 0; r < kPairRegions; ++r) {
+    const std::size_t region_end = region_begin(r + 1, n);
+    for (std::size_t i = region_begin(r, n); i < region_end; ++i)
+      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
+        if (nl.partner[e] >= region_end) ++end[nl.partner[e]];
+  }
 }
 
 void Simulation::update_wall_candidates() {
@@ -185,13 +212,13 @@ void Simulation::compute_wall_contacts() {
     dashpot_torque_.resize(n);
   }
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
-  if (observer) observer->begin_step(omp_get_max_threads());
+  if (observer) observer->begin_step(static_cast<int>(std::max(blocks, kPairRegions)));
   poses_.clear();
   for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
-    const int thread = omp_get_thread_num();
+    const int lane = static_cast<int>(b);
     BlockSums s;
     WallLoad* block_loads = loads.data() + b * nw;
     const std::size_t end = std::min(n, (b + 1) * kBlock);
@@ -249,7 +276,7 @@ void Simulation::compute_wall_contacts() {
             s.overlap_wall = w;
           }
           if (observer)
-            observer->on_wall(thread, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
+            observer->on_wall(lane, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
                                         res.normal_force, res.slip_energy});
         });
       }
@@ -313,9 +340,8 @@ void Simulation::compute_pair_contacts_as() {
     pair_dashpot_force_.resize(entries);
     pair_dashpot_torque_.resize(entries);
   }
-  const std::size_t blocks = block_count(n);
   std::vector<BlockSums>& sums = block_sums_;
-  sums.assign(blocks, BlockSums{});
+  sums.assign(kPairRegions, BlockSums{});
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
@@ -324,13 +350,13 @@ void Simulation::compute_pair_contacts_as() {
     pair_batches_.resize(omp_get_max_threads());
 
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const int thread = omp_get_thread_num();
-    PairBatch& batch = pair_batches_[thread];
+  for (std::size_t r = 0; r < kPairRegions; ++r) {
+    PairBatch& batch = pair_batches_[omp_get_thread_num()];
     BlockSums s;
+    const std::size_t region_end = region_begin(r + 1, n);
     // Evaluates the batch, then books its lanes in list order: each row's share onto its own
-    // force and torque, the partner's share into the entry's record at its reverse slot (summed in
-    // the gather).
+    // force and torque, the partner's share onto the partner when it lies in this region, else into
+    // the entry's record at its reverse slot (summed in the gather).
     auto flush = [&]() __attribute__((noinline)) {
       batch.evaluate<Viscous>(law, dt);
       for (int k = 0; k < batch.count;) {
@@ -340,16 +366,31 @@ void Simulation::compute_pair_contacts_as() {
         for (; k < batch.count && batch.row[k] == i; ++k) {
           const std::uint32_t e = batch.entry[k];
           nl.shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
+          const std::uint32_t j = nl.partner[e];
           const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
+          const Vec3 tj(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
           const std::uint32_t slot = nl.reverse_slot[e];
-          pair_terms_[slot] = {fk, Vec3(batch.tjx[k], batch.tjy[k], batch.tjz[k])};
+          const bool inside = j < region_end;
+          if (inside) {
+            p.force[j] -= fk;
+            p.torque[j] += tj;
+          } else {
+            pair_terms_[slot] = {fk, tj};
+          }
           nl.touching[slot] = 1;
           f += fk;
           tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
           if constexpr (Viscous) {
-            pair_dashpot_force_[slot] = Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
-            pair_dashpot_torque_[slot] = Vec3(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
-            dashpot_force_[i] += pair_dashpot_force_[slot];
+            const Vec3 dfk(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
+            const Vec3 dtj(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
+            if (inside) {
+              dashpot_force_[j] -= dfk;
+              dashpot_torque_[j] += dtj;
+            } else {
+              pair_dashpot_force_[slot] = dfk;
+              pair_dashpot_torque_[slot] = dtj;
+            }
+            dashpot_force_[i] += dfk;
             dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
           }
           s.spring += batch.stored[k];
@@ -357,11 +398,11 @@ void Simulation::compute_pair_contacts_as() {
           if (batch.overlap_fraction[k] > s.overlap) {
             s.overlap = batch.overlap_fraction[k];
             s.overlap_a = p.id[i];
-            s.overlap_b = p.id[nl.partner[e]];
+            s.overlap_b = p.id[j];
             s.overlap_wall = -1;
           }
           if (observer)
-            observer->on_pair(thread, {i, nl.partner[e],
+            observer->on_pair(static_cast<int>(r), {i, j,
                                         p.position[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
                                         batch.normal_force[k], batch.slip[k]});
         }
@@ -370,8 +411,7 @@ void Simulation::compute_pair_contacts_as() {
       }
       batch.count = 0;
     };
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
+    for (std::size_t i = region_begin(r, n); i < region_end; ++i) {
       const Vec3 xi = p.position[i];
       const Vec3 vi = p.velocity[i];
       const Vec3 wi = p.omega[i];
@@ -388,10 +428,12 @@ void Simulation::compute_pair_contacts_as() {
           if (nl.touching[slot]) {
             nl.touching[slot] = 0;
             nl.shear[e].setZero();
-            pair_terms_[slot] = PairTerm{};
-            if constexpr (Viscous) {
-              pair_dashpot_force_[slot].setZero();
-              pair_dashpot_torque_[slot].setZero();
+            if (j >= region_end) {
+              pair_terms_[slot] = PairTerm{};
+              if constexpr (Viscous) {
+                pair_dashpot_force_[slot].setZero();
+                pair_dashpot_torque_[slot].setZero();
+              }
             }
           }
           continue;
@@ -424,10 +466,10 @@ void Simulation::compute_pair_contacts_as() {
       }
     }
     flush();
-    sums[b] = s;
+    sums[r] = s;
   }
   pair_spring_energy_ = 0.0;
-  for (std::size_t b = 0; b < blocks; ++b) {
+  for (std::size_t b = 0; b < kPairRegions; ++b) {
     pair_spring_energy_ += sums[b].spring;
     step_slip_ += sums[b].slip;
     if (sums[b].overlap > max_overlap_.fraction)
@@ -465,7 +507,7 @@ void Simulation::gather_and_finish_as(bool kick) {
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
-      for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+      for (std::uint32_t k = nl.reverse_offset[i]; k < reverse_cross_end_[i]; ++k) {
         if (!nl.touching[k]) continue;  // its record is zero
         const PairTerm& t = pair_terms_[k];
         f -= t.force;
@@ -484,7 +526,7 @@ void Simulation::gather_and_finish_as(bool kick) {
           fd = dashpot_force_[i];
           md = dashpot_torque_[i];
           if (pair_dashpots)  // the ball-ball law is viscous too
-            for (std::uint32_t k = nl.reverse_offset[i]; k < nl.reverse_offset[i + 1]; ++k) {
+            for (std::uint32_t k = nl.reverse_offset[i]; k < reverse_cross_end_[i]; ++k) {
               fd -= pair_dashpot_force_[k];
               md += pair_dashpot_torque_[k];
             }
@@ -547,7 +589,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {
@@ -655,9 +697,7 @@ void Simulation::restore_state(const SimulationState& s) {
       for (const auto& [high, shear] : by_low[std::min(a, b)])
         if (high == std::max(a, b)) nl.shear[e] = a < b ? shear : Vec3(-shear);
     }
-  update_wall_candidates();
-  wall_pose_at_build_.clear();
-  for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
+  after_list_build();
   previous_wall_power_ = s.previous_wall_power;
   ledger_ = s.ledger;
   previous_damping_power_forward_ = s.previous_damping_power_forward;

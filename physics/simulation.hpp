@@ -5,9 +5,11 @@
 /// OpenMP strategy (race-free by construction, and the trajectory does not depend on the thread
 /// count): every write goes to memory owned by the loop index. Wall contacts loop over particles
 /// and write only that particle's force and wall history. Particle pairs are evaluated once per
-/// pair over the half list, writing only that entry's force/torque/history; a second loop over
-/// particles then gathers, in a fixed order, the entries of its own row and of its reverse list.
-/// Only scalar energy sums and wall loads are reduced across threads.
+/// pair over the half list, in fixed regions of consecutive particles, each region owned by one
+/// thread: a pair inside a region is added to both particles at once, a pair across regions writes
+/// the partner's share into the entry's record; a second loop over particles then gathers, in a
+/// fixed order, the records of its reverse list. Only scalar energy sums and wall loads are reduced
+/// across threads.
 #include <cstdint>
 #include <vector>
 
@@ -130,7 +132,10 @@ class Simulation {
   };
   void kick_and_drift();
   void maintain_neighbours();
+  /// Derived state of a new list: wall candidates, cross-region reverse slots, wall poses at build.
+  void after_list_build();
   void update_wall_candidates();
+  void index_cross_region_slots();
   void compute_wall_contacts();
   void compute_pair_contacts();
   template <bool Viscous>
@@ -163,7 +168,10 @@ class Simulation {
     Vec3 force = Vec3::Zero();           ///< on the row particle (N); the partner gets -force
     Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
-  std::vector<PairTerm> pair_terms_;
+  std::vector<PairTerm> pair_terms_;           ///< per reverse slot; written for pairs across pair regions only
+  /// Per particle j: its reverse slots reverse_offset[j] .. reverse_cross_end_[j] belong to rows of
+  /// earlier pair regions (a prefix, the slots run in row order); only they hold records.
+  std::vector<std::uint32_t> reverse_cross_end_;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous ball-ball law only: its torque on the partner

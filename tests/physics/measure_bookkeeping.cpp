@@ -9,7 +9,7 @@
 ///  - heat: the segment heat of a window equals the ledger's slip dissipation over it, and the sector
 ///    heat is the part of it on the front face's measured turns.
 /// Tolerance 1e-9 relative: both sides add the same doubles in different orders and groupings (per
-/// thread buffer, per step, divided by steps and areas and multiplied back), so they differ by
+/// lane buffer, per step, divided by steps and areas and multiplied back), so they differ by
 /// round-off, about 1e-15 per operation; 1e-9 leaves room for cancellation in the ledger differences.
 #include <algorithm>
 #include <cmath>
@@ -55,7 +55,7 @@ std::string set_line(std::string text, const std::string& key, const std::string
   return text.replace(at, end - at, line);
 }
 
-/// Sums per window of the contacts the measurements are about, by thread.
+/// Sums per window of the contacts the measurements are about, by report lane.
 class ContactTally : public ContactObserver {
  public:
   struct Sums {
@@ -68,12 +68,12 @@ class ContactTally : public ContactObserver {
   };
   ContactTally(const Simulation& sim, int casing, int worm, int turns) : sim_(sim), casing_(casing), worm_(worm), turns_(turns) {}
 
-  void begin_step(int threads) override {
-    if (static_cast<int>(buffers_.size()) < threads) buffers_.resize(threads);
+  void begin_step(int lanes) override {
+    if (static_cast<int>(buffers_.size()) < lanes) buffers_.resize(lanes);
   }
-  void on_pair(int thread, const PairContactEvent& e) override { buffers_[thread].slip += e.slip_energy; }
-  void on_wall(int thread, const WallContactEvent& e) override {
-    Sums& b = buffers_[thread];
+  void on_pair(int lane, const PairContactEvent& e) override { buffers_[lane].slip += e.slip_energy; }
+  void on_wall(int lane, const WallContactEvent& e) override {
+    Sums& b = buffers_[lane];
     b.slip += e.slip_energy;
     if (e.wall == casing_) b.casing_normal += e.normal_force;
     if (e.wall == worm_ && e.feature == 0) {  // Worm feature 0: the front face (geometry/worm.hpp)
@@ -110,17 +110,17 @@ class ContactTally : public ContactObserver {
 class Tee : public ContactObserver {
  public:
   Tee(ContactObserver& a, ContactObserver& b) : a_(a), b_(b) {}
-  void begin_step(int threads) override {
-    a_.begin_step(threads);
-    b_.begin_step(threads);
+  void begin_step(int lanes) override {
+    a_.begin_step(lanes);
+    b_.begin_step(lanes);
   }
-  void on_pair(int thread, const PairContactEvent& e) override {
-    a_.on_pair(thread, e);
-    b_.on_pair(thread, e);
+  void on_pair(int lane, const PairContactEvent& e) override {
+    a_.on_pair(lane, e);
+    b_.on_pair(lane, e);
   }
-  void on_wall(int thread, const WallContactEvent& e) override {
-    a_.on_wall(thread, e);
-    b_.on_wall(thread, e);
+  void on_wall(int lane, const WallContactEvent& e) override {
+    a_.on_wall(lane, e);
+    b_.on_wall(lane, e);
   }
   void end_step(double dt) override {
     a_.end_step(dt);
@@ -137,7 +137,7 @@ double relative(double a, double b) { return std::abs(a - b) / std::max(std::abs
 
 TEST_CASE("press measurements: pressure and heat sums equal the contact sums of the same steps",
           "[physics][measure][bookkeeping]") {
-  // Two threads: the per-thread buffers of PressMeasurements are part of what is checked.
+  // Two threads: the per-lane buffers of PressMeasurements are part of what is checked.
   omp_set_num_threads(2);
   std::string text = read_text(std::string(PRESSDEM_SOURCE_DIR) + "/configs/okb1_main.yaml");
   text = set_line(text, "duration:", "duration: 0.1");

@@ -21,7 +21,8 @@ dataset and attribute by attribute (only the root attribute start_time may diffe
 summary.json equal A's but for the timing columns; particles.xdmf equals A's.
 
 Controls (the comparison is not vacuous): restarts from B's checkpoint with the ball-ball or the wall
-shear history zeroed must end with other positions, and one with a velocity 1 ulp off in another state;
+shear history zeroed must end with other positions, and one with a velocity 1e-9 relative off in another state
+(1 ulp is not enough: a ball's step dt v is far below one ulp of its position, and the next kick can round it away);
 the checkpoint restarted with another scene file fails (status 1, "different scene text").
 """
 import json
@@ -43,10 +44,10 @@ def zero_shear(records):
     return records
 
 
-def one_ulp(v):
+def nudge_fastest(v):
     import numpy as np
     i = int(np.argmax(np.abs(v[:, 0])))
-    v[i, 0] = np.nextafter(v[i, 0], np.inf)
+    v[i, 0] *= 1.0 + 1e-9
     return v
 
 
@@ -108,7 +109,7 @@ def body(t):
     # label: (field altered, how, a field that must then differ at the end ("" = any))
     controls = {"ball-ball shear history zeroed": ("pair_history", zero_shear, "position"),
                 "wall shear history zeroed": ("wall_history", zero_shear, "position"),
-                "one velocity component 1 ulp off": ("velocity", one_ulp, "")}
+                "one velocity component 1e-9 relative off": ("velocity", nudge_fastest, "")}
     for k, label in enumerate(controls):
         copy_run_folder(B, t.path(f"D{k}"))
     rc, out, err = t.run("run", scene, "--quiet", "--restart", os.path.join(C, "checkpoint.bin"), "--output", C)
@@ -133,7 +134,7 @@ def body(t):
                 f"restarted {label}: particles.xdmf equals the uninterrupted run's")
 
     # Controls: the comparison is not vacuous. A restart from a checkpoint that lost its contact history
-    # must end with other positions; one that differs by one ulp in one value must end in another state.
+    # must end with other positions; one with one velocity 1e-9 relative off must end in another state.
     for k, (label, (field, change, must_differ)) in enumerate(controls.items()):
         D = t.path(f"D{k}")
         pressdem_checkpoint.altered(ck_n, os.path.join(D, "altered.bin"), field, change)
