@@ -2,6 +2,7 @@
 /// on the number of OpenMP threads (DESIGN.md section 3: one race-free strategy, fixed-order reductions).
 #include <cmath>
 #include <iomanip>
+#include <random>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -123,4 +124,76 @@ TEST_CASE("re-sorting the particles does not change the bed trajectory beyond ro
     worst = std::max(worst, (sorted[k] - unsorted[k]).norm() / kRadius);
   INFO(std::setprecision(8) << "worst position difference " << worst << " of the radius");
   CHECK(worst < 1e-9);
+}
+
+TEST_CASE("the step books every pair force and torque as a brute-force sum over all pairs does",
+          "[physics][bed][pairs]") {
+  // Pairs are booked in three ways (the row's share in registers, the partner's share straight onto a
+  // partner in the same storage region, a record for the gather when the partner lies in another
+  // region); summed over all pairs by brute force with the contact law, every ball must get the same
+  // force and torque. A jittered lattice with random velocities and spins (viscous dashpots on, so the
+  // dashpot records are booked as well), no walls; after initialise() the shear histories are zero.
+  // Tolerance 1e-12 of the largest force (torque): the sums differ only in their order.
+  SimulationConfig config = base_config(0.3);
+  config.gravity = Vec3(0.0, 0.0, -9.81);
+  config.damping = DampingModel::viscous;
+  config.particle_contact.viscous_ratio = 0.3;
+  config.skin = 0.001;
+  const int n = 10;
+  const double spacing = 0.0069;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-1.5e-4, 1.5e-4), speed(-0.2, 0.2), spin(-30.0, 30.0);
+  ParticleStore p;
+  for (int iz = 0; iz < n; ++iz)
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix)
+        p.add(spacing * Vec3(ix, iy, iz) + Vec3(jitter(rng), jitter(rng), jitter(rng)),
+              Vec3(speed(rng), speed(rng), speed(rng)), kRadius * (1.0 + 0.05 * jitter(rng) / 1.5e-4), kDensity,
+              Vec3(spin(rng), spin(rng), spin(rng)));
+
+  std::vector<Vec3> force(p.size()), torque(p.size());
+  std::size_t contacts = 0, far_apart = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) force[i] = p.mass[i] * config.gravity;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const Vec3 d = p.position[i] - p.position[j];
+      const double dist = d.norm(), overlap = p.radius[i] + p.radius[j] - dist;
+      if (overlap <= 0.0) continue;
+      ++contacts;
+      far_apart += j - i > p.size() / 16;  // in another pair region whatever the region bounds
+      const Vec3 nrm = d / dist;
+      const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
+      const Vec3 v = p.velocity[i] - p.velocity[j] - (ai * p.omega[i] + aj * p.omega[j]).cross(nrm);
+      Vec3 shear = Vec3::Zero();
+      const ContactResult r = config.particle_contact.evaluate(
+          {nrm, overlap, v, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])}, shear, 0.0);
+      force[i] += r.force;
+      force[j] -= r.force;
+      torque[i] += (-ai * nrm).cross(r.force);
+      torque[j] += (-aj * nrm).cross(r.force);
+    }
+  REQUIRE(contacts > 1500);
+  REQUIRE(far_apart > 300);
+
+  double largest_force = 0.0, largest_torque = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    largest_force = std::max(largest_force, force[i].norm());
+    largest_torque = std::max(largest_torque, torque[i].norm());
+  }
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation sim(config, p, {});
+    sim.initialise();
+    const ParticleStore& q = sim.particles();
+    double worst_force = 0.0, worst_torque = 0.0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      worst_force = std::max(worst_force, (q.force[i] - force[q.id[i]]).norm());
+      worst_torque = std::max(worst_torque, (q.torque[i] - torque[q.id[i]]).norm());
+    }
+    INFO(threads << " thread(s): " << contacts << " contacts (" << far_apart << " between balls over n/16 slots apart); "
+                 << "worst force difference " << worst_force << " N of " << largest_force
+                 << " N, worst torque difference " << worst_torque << " N m of " << largest_torque << " N m");
+    CHECK(worst_force <= 1e-12 * largest_force);
+    CHECK(worst_torque <= 1e-12 * largest_torque);
+  }
 }
