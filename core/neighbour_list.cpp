@@ -1,53 +1,50 @@
 #include "core/neighbour_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include <omp.h>
 
 namespace pressdem {
 
-bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance) const {
-  if (position.size() != reference_position.size() || rebuilds_ == 0) return true;
-  const double limit = 0.5 * skin_ - wall_allowance;
-  if (limit <= 0.0) return true;
-  const double limit2 = limit * limit;
+bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance,
+                                  double* largest_move) const {
+  if (position.size() != reference_position.size() || rebuilds_ == 0) {
+    if (largest_move) *largest_move = INFINITY;
+    return true;
+  }
   const std::size_t n = position.size();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved)
-  for (std::size_t i = 0; i < n; ++i) moved |= (position[i] - reference_position[i]).squaredNorm() > limit2;
-  return moved != 0;
+  double moved2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+  for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, (position[i] - reference_position[i]).squaredNorm());
+  if (largest_move) *largest_move = std::sqrt(moved2);
+  const double limit = 0.5 * skin_ - wall_allowance;
+  return limit <= 0.0 || moved2 > limit * limit;
 }
 
 namespace {
-/// Calls visit(j) for every j > i in the 27 cells around particle i's cell, within range.
-template <class Visit>
-void for_each_candidate(const CellGrid& g, const ParticleStore& p, std::uint32_t i, double skin, Visit&& visit) {
+/// Appends to `out` every j > i within r_i + r_j + skin of particle i, searching the 27 cells around
+/// i's cell; positions and radii are read in cell order (`cell_x`, `cell_r`), contiguous per x-run of
+/// three cells. The partners come out sorted by index.
+void append_partners(const CellGrid& g, const std::vector<Vec3>& cell_x, const std::vector<double>& cell_r,
+                     const Vec3& xi, double ri, std::uint32_t i, double skin, std::vector<std::uint32_t>& out) {
+  const std::size_t first = out.size();
   const std::uint32_t c = g.particle_cell[i];
   const int ix = static_cast<int>(c % g.nx);
   const int iy = static_cast<int>((c / g.nx) % g.ny);
   const int iz = static_cast<int>(c / (static_cast<std::uint32_t>(g.nx) * g.ny));
-  const Vec3 xi = p.position[i];
-  const double ri = p.radius[i];
-  for (int dz = -1; dz <= 1; ++dz) {
-    const int z = iz + dz;
-    if (z < 0 || z >= g.nz) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int y = iy + dy;
-      if (y < 0 || y >= g.ny) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = ix + dx;
-        if (x < 0 || x >= g.nx) continue;
-        const std::size_t cell = (static_cast<std::size_t>(z) * g.ny + y) * g.nx + x;
-        for (std::uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) {
-          const std::uint32_t j = g.cell_particles[k];
-          if (j <= i) continue;
-          const double range = ri + p.radius[j] + skin;
-          if ((p.position[j] - xi).squaredNorm() < range * range) visit(j);
-        }
+  const int x0 = std::max(ix - 1, 0), x1 = std::min(ix + 1, g.nx - 1);
+  for (int z = std::max(iz - 1, 0); z <= std::min(iz + 1, g.nz - 1); ++z)
+    for (int y = std::max(iy - 1, 0); y <= std::min(iy + 1, g.ny - 1); ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * g.ny + y) * g.nx;
+      const std::uint32_t end = g.cell_start[row + x1 + 1];
+      for (std::uint32_t k = g.cell_start[row + x0]; k < end; ++k) {
+        const double range = ri + cell_r[k] + skin;
+        if ((cell_x[k] - xi).squaredNorm() < range * range && g.cell_particles[k] > i) out.push_back(g.cell_particles[k]);
       }
     }
-  }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 }  // namespace
 
@@ -69,23 +66,38 @@ void NeighbourList::build(const ParticleStore& particles) {
   double max_radius = 0.0;
   for (double r : particles.radius) max_radius = std::max(max_radius, r);
   grid_.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
-
-  std::vector<std::uint32_t> count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    for_each_candidate(grid_, particles, static_cast<std::uint32_t>(i), skin_, [&](std::uint32_t) { ++c; });
-    count[i + 1] = c;
+  cell_position_.resize(n);
+  cell_radius_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell_position_[k] = particles.position[grid_.cell_particles[k]];
+    cell_radius_[k] = particles.radius[grid_.cell_particles[k]];
   }
+
+  // One search per particle: each thread fills the rows of its contiguous share into its own
+  // buffer, then the buffers are copied into place (the rows do not depend on the thread count).
   row_offset.resize(n + 1);
   row_offset[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] = row_offset[i] + count[i + 1];
-  partner.resize(row_offset[n]);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t e = row_offset[i];
-    for_each_candidate(grid_, particles, static_cast<std::uint32_t>(i), skin_, [&](std::uint32_t j) { partner[e++] = j; });
-    std::sort(partner.begin() + row_offset[i], partner.begin() + row_offset[i + 1]);
+  const int threads = omp_get_max_threads();
+  if (thread_partners_.size() < static_cast<std::size_t>(threads)) thread_partners_.resize(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    const std::size_t begin = n * t / team, end = n * (t + 1) / team;
+    std::vector<std::uint32_t>& mine = thread_partners_[t];
+    mine.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = mine.size();
+      append_partners(grid_, cell_position_, cell_radius_, particles.position[i], particles.radius[i],
+                      static_cast<std::uint32_t>(i), skin_, mine);
+      row_offset[i + 1] = static_cast<std::uint32_t>(mine.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
+      partner.resize(row_offset[n]);
+    }
+    std::copy(mine.begin(), mine.end(), partner.begin() + row_offset[begin]);
   }
 
   reverse_offset.assign(n + 1, 0);
@@ -153,7 +165,9 @@ std::size_t NeighbourList::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
          held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
-         held(grid_.particle_cell);
+         held(grid_.particle_cell) + held(cell_position_) + held(cell_radius_) + held(thread_partners_) +
+         std::accumulate(thread_partners_.begin(), thread_partners_.end(), std::size_t{0},
+                         [&](std::size_t sum, const auto& v) { return sum + held(v); });
 }
 
 }  // namespace pressdem

@@ -19,7 +19,10 @@ class NeighbourList {
 
   /// True when some particle moved more than skin/2 - wall_allowance since the last build
   /// (wall_allowance: how far the walls moved meanwhile, m), or when the particle count changed.
-  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0) const;
+  /// largest_move, if given, receives the largest displacement since the last build (m; infinite
+  /// before the first build or when the particle count changed).
+  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0,
+                     double* largest_move = nullptr) const;
 
   /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
   void build(const ParticleStore& particles);
@@ -54,6 +57,9 @@ class NeighbourList {
   std::size_t rebuilds_ = 0;
   CellGrid grid_;
   std::vector<std::uint32_t> previous_id_;  ///< id of each slot at the last build
+  std::vector<Vec3> cell_position_;         ///< scratch of build(): positions in cell order (m)
+  std::vector<double> cell_radius_;         ///< scratch of build(): radii in cell order (m)
+  std::vector<std::vector<std::uint32_t>> thread_partners_;  ///< scratch of build(): rows found per thread
 };
 
 }  // namespace pressdem

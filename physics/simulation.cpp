@@ -149,14 +149,18 @@ void Simulation::maintain_neighbours() {
     wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(wall_pose_at_build_[k], walls_[k].motion,
                                                                       walls_[k].spin_radius()));
   const bool resort = config_.resort_every_steps > 0 && step_ > 0 && step_ % config_.resort_every_steps == 0;
-  if (!resort && !neighbours_.needs_rebuild(particles_.position, wall_moved)) return;
-  if (resort) particles_.permute(neighbours_.cell_order(particles_));
+  double ball_moved = INFINITY;
+  if (!neighbours_.needs_rebuild(particles_.position, wall_moved, &ball_moved) && !resort) return;
+  if (resort) {
+    particles_.permute(neighbours_.cell_order(particles_));
+    ball_moved = INFINITY;  // the clearances belong to the old storage order
+  }
   neighbours_.build(particles_);
-  after_list_build();
+  after_list_build(ball_moved);
 }
 
-void Simulation::after_list_build() {
-  update_wall_candidates();
+void Simulation::after_list_build(double ball_moved) {
+  update_wall_candidates(ball_moved);
   index_cross_region_slots();
   wall_pose_at_build_.clear();
   for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
@@ -176,17 +180,37 @@ void Simulation::index_cross_region_slots() {
   }
 }
 
-void Simulation::update_wall_candidates() {
+void Simulation::update_wall_candidates(double ball_moved) {
   const std::size_t n = particles_.size();
+  const std::size_t nw = walls_.size();
   wall_candidates_.assign(n, 0u);
   const double skin = neighbours_.skin();
   std::vector<FrozenPose> poses;
   for (const Wall& w : walls_) poses.push_back(w.motion.frozen());
+  // How far each wall's surface moved since the previous build (m); signed distances change by at
+  // most the ball's plus the surface's displacement.
+  std::vector<double> wall_moved(nw, INFINITY);
+  const bool bounds = std::isfinite(ball_moved) && wall_pose_at_build_.size() == nw && wall_clearance_.size() == n * nw;
+  if (bounds)
+    for (std::size_t w = 0; w < nw; ++w)
+      wall_moved[w] = RigidMotion::displacement_bound(wall_pose_at_build_[w], walls_[w].motion, walls_[w].spin_radius());
+  else
+    wall_clearance_.assign(n * nw, -INFINITY);
+  const double far = skin * (1.0 + 1e-6);  // a clearance above this is certainly no candidate
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t mask = 0;
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-      if (walls_[w].signed_distance(poses[w], particles_.position[i]) < particles_.radius[i] + skin) mask |= 1u << w;
+    for (std::size_t w = 0; w < nw; ++w) {
+      float& clearance = wall_clearance_[i * nw + w];
+      const double bound = static_cast<double>(clearance) - ball_moved - wall_moved[w];
+      double gap = bound;
+      if (!(bound > far)) {
+        const double distance = walls_[w].signed_distance(poses[w], particles_.position[i]);
+        if (distance < particles_.radius[i] + skin) mask |= 1u << w;
+        gap = distance - particles_.radius[i];
+      }
+      clearance = std::nextafter(static_cast<float>(gap), -INFINITY);
+    }
     wall_candidates_[i] = mask;
     // No wall within reach until the next rebuild: its contacts (if any) ended.
     if (mask == 0)
@@ -589,7 +613,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(wall_clearance_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

@@ -10,6 +10,7 @@
 /// the partner's share into the entry's record; a second loop over particles then gathers, in a
 /// fixed order, the records of its reverse list. Only scalar energy sums and wall loads are reduced
 /// across threads.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -90,6 +91,8 @@ class Simulation {
   std::vector<Wall>& walls() noexcept { return walls_; }
   const std::vector<WallLoad>& wall_loads() const noexcept { return wall_loads_; }
   const NeighbourList& neighbours() const noexcept { return neighbours_; }
+  /// Per particle: bit w set when wall w may touch it before the next list build.
+  const std::vector<std::uint32_t>& wall_candidates() const noexcept { return wall_candidates_; }
   const EnergyLedger& ledger() const noexcept { return ledger_; }
   std::uint64_t step_count() const noexcept { return step_; }
   double time() const noexcept { return time_; }
@@ -133,8 +136,10 @@ class Simulation {
   void kick_and_drift();
   void maintain_neighbours();
   /// Derived state of a new list: wall candidates, cross-region reverse slots, wall poses at build.
-  void after_list_build();
-  void update_wall_candidates();
+  /// ball_moved: the largest ball displacement since the previous build (m), infinite when the
+  /// particles were re-ordered or no previous build exists.
+  void after_list_build(double ball_moved = INFINITY);
+  void update_wall_candidates(double ball_moved);
   void index_cross_region_slots();
   void compute_wall_contacts();
   void compute_pair_contacts();
@@ -161,6 +166,10 @@ class Simulation {
   WallController* controller_ = nullptr;
 
   std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
+  /// Per particle and wall [i * walls + w]: a lower bound of (signed distance - radius) at the last
+  /// list build (m), rounded down. A wall that was far away needs no exact query at the next build
+  /// while the bound minus the ball's and the wall's motion since then still exceeds the skin.
+  std::vector<float> wall_clearance_;
   /// What one neighbour-list entry contributes to its two particles in the current step.
   /// The row particle's share is added to its force and torque in the pair loop itself. Records are
   /// stored in reverse-list order (NeighbourList::reverse_slot), so the gather reads them contiguously.

@@ -8,6 +8,7 @@
 /// Two runs: a short one for the regular suite and a full revolution (2 s, 62500 steps) labelled
 /// validation (hidden Catch2 tag [.validation], its own ctest entry).
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <variant>
 
 #include <catch2/catch.hpp>
+#include <omp.h>
 
 #include "io/scene.hpp"
 #include "physics/simulation.hpp"
@@ -159,4 +161,37 @@ TEST_CASE("filled reference scene, one worm revolution (2 s): containment and en
   const double duration = 2.0;  // one revolution at pi rad/s
   const SceneRun r = run_scene(duration, 10);
   report_and_check(r, duration, 0.01);
+}
+
+TEST_CASE("wall candidates from the clearance bounds equal an exact query of every wall at every list build",
+          "[physics][press][candidates]") {
+  // update_wall_candidates skips the exact distance of a wall while the clearance bound stored at an
+  // earlier build, minus the ball's and the wall's motion since, stays above the skin. Brute force:
+  // at every build of 1400 steps of the tiny press (worm and covers turning, re-sort at step 500), every
+  // ball against every wall: the mask must be exactly {w : signed distance < radius + skin}.
+  omp_set_num_threads(1);
+  Scene scene = read_scene("configs/tiny_press.yaml");
+  Simulation sim(scene.config, std::move(scene.particles), scene.walls);
+  sim.initialise();
+  std::size_t builds = 0, candidates = 0, mismatches = 0;
+  std::size_t last_build = 0;
+  const double skin = sim.config().skin;
+  for (int s = 0; s < 1400; ++s) {
+    sim.step();
+    if (sim.neighbours().rebuild_count() == last_build) continue;
+    last_build = sim.neighbours().rebuild_count();
+    ++builds;
+    const ParticleStore& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      std::uint32_t exact = 0;
+      for (std::size_t w = 0; w < sim.walls().size(); ++w)
+        if (sim.walls()[w].signed_distance(p.position[i]) < p.radius[i] + skin) exact |= 1u << w;
+      candidates += std::popcount(exact);
+      mismatches += exact != sim.wall_candidates()[i];
+    }
+  }
+  INFO(builds << " list builds, " << candidates << " (ball, wall) candidates, " << mismatches << " masks differ");
+  REQUIRE(builds > 10);
+  REQUIRE(candidates > 1000);
+  CHECK(mismatches == 0);
 }

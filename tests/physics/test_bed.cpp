@@ -151,7 +151,7 @@ TEST_CASE("the step books every pair force and torque as a brute-force sum over 
               Vec3(speed(rng), speed(rng), speed(rng)), kRadius * (1.0 + 0.05 * jitter(rng) / 1.5e-4), kDensity,
               Vec3(spin(rng), spin(rng), spin(rng)));
 
-  std::vector<Vec3> force(p.size()), torque(p.size());
+  std::vector<Vec3> force(p.size()), torque(p.size(), Vec3::Zero());
   std::size_t contacts = 0, far_apart = 0;
   for (std::size_t i = 0; i < p.size(); ++i) force[i] = p.mass[i] * config.gravity;
   for (std::size_t i = 0; i < p.size(); ++i)
