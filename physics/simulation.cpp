@@ -184,7 +184,10 @@ void Simulation::update_wall_candidates(double ball_moved) {
   const std::size_t n = particles_.size();
   const std::size_t nw = walls_.size();
   wall_candidates_.assign(n, 0u);
-  const double skin = neighbours_.skin();
+  // Until the next build no ball moves more than skin/2 - W and no wall surface more than W (W: the
+  // walls' largest displacement since this build, NeighbourList::needs_rebuild), so a ball's distance
+  // to a wall changes by less than skin/2: a wall further than radius + skin/2 cannot touch it.
+  const double reach = 0.5 * neighbours_.skin();
   std::vector<FrozenPose> poses;
   for (const Wall& w : walls_) poses.push_back(w.motion.frozen());
   // How far each wall's surface moved since the previous build (m); signed distances change by at
@@ -196,7 +199,7 @@ void Simulation::update_wall_candidates(double ball_moved) {
       wall_moved[w] = RigidMotion::displacement_bound(wall_pose_at_build_[w], walls_[w].motion, walls_[w].spin_radius());
   else
     wall_clearance_.assign(n * nw, -INFINITY);
-  const double far = skin * (1.0 + 1e-6);  // a clearance above this is certainly no candidate
+  const double far = reach * (1.0 + 1e-6);  // a clearance above this is certainly no candidate
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t mask = 0;
@@ -206,7 +209,7 @@ void Simulation::update_wall_candidates(double ball_moved) {
       double gap = bound;
       if (!(bound > far)) {
         const double distance = walls_[w].signed_distance(poses[w], particles_.position[i]);
-        if (distance < particles_.radius[i] + skin) mask |= 1u << w;
+        if (distance < particles_.radius[i] + reach) mask |= 1u << w;
         gap = distance - particles_.radius[i];
       }
       clearance = std::nextafter(static_cast<float>(gap), -INFINITY);

@@ -168,14 +168,15 @@ TEST_CASE("wall candidates from the clearance bounds equal an exact query of eve
   // update_wall_candidates skips the exact distance of a wall while the clearance bound stored at an
   // earlier build, minus the ball's and the wall's motion since, stays above the skin. Brute force:
   // at every build of 1400 steps of the tiny press (worm and covers turning, re-sort at step 500), every
-  // ball against every wall: the mask must be exactly {w : signed distance < radius + skin}.
+  // ball against every wall: the mask must be exactly {w : signed distance < radius + skin / 2} (half the
+  // skin: only the ball moves, by at most skin/2 less the wall's own displacement).
   omp_set_num_threads(1);
   Scene scene = read_scene("configs/tiny_press.yaml");
   Simulation sim(scene.config, std::move(scene.particles), scene.walls);
   sim.initialise();
   std::size_t builds = 0, candidates = 0, mismatches = 0;
   std::size_t last_build = 0;
-  const double skin = sim.config().skin;
+  const double reach = 0.5 * sim.config().skin;
   for (int s = 0; s < 1400; ++s) {
     sim.step();
     if (sim.neighbours().rebuild_count() == last_build) continue;
@@ -185,7 +186,7 @@ TEST_CASE("wall candidates from the clearance bounds equal an exact query of eve
     for (std::size_t i = 0; i < p.size(); ++i) {
       std::uint32_t exact = 0;
       for (std::size_t w = 0; w < sim.walls().size(); ++w)
-        if (sim.walls()[w].signed_distance(p.position[i]) < p.radius[i] + skin) exact |= 1u << w;
+        if (sim.walls()[w].signed_distance(p.position[i]) < p.radius[i] + reach) exact |= 1u << w;
       candidates += std::popcount(exact);
       mismatches += exact != sim.wall_candidates()[i];
     }
