@@ -38,11 +38,19 @@ void append_partners(const CellGrid& g, const std::vector<Vec3>& cell_x, const s
   for (int z = std::max(iz - 1, 0); z <= std::min(iz + 1, g.nz - 1); ++z)
     for (int y = std::max(iy - 1, 0); y <= std::min(iy + 1, g.ny - 1); ++y) {
       const std::size_t row = (static_cast<std::size_t>(z) * g.ny + y) * g.nx;
-      const std::uint32_t end = g.cell_start[row + x1 + 1];
-      for (std::uint32_t k = g.cell_start[row + x0]; k < end; ++k) {
+      const std::uint32_t begin = g.cell_start[row + x0], end = g.cell_start[row + x1 + 1];
+      // Without a branch per candidate (about half of them pass, unpredictably): every candidate is
+      // written, the end advances only past the ones in range.
+      std::size_t size = out.size();
+      out.resize(size + (end - begin));
+      std::uint32_t* const slot = out.data();
+      for (std::uint32_t k = begin; k < end; ++k) {
         const double range = ri + cell_r[k] + skin;
-        if ((cell_x[k] - xi).squaredNorm() < range * range && g.cell_particles[k] > i) out.push_back(g.cell_particles[k]);
+        const std::uint32_t j = g.cell_particles[k];
+        slot[size] = j;
+        size += static_cast<std::size_t>(((cell_x[k] - xi).squaredNorm() < range * range) & (j > i));
       }
+      out.resize(size);
     }
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
