@@ -8,19 +8,13 @@
 
 namespace pressdem {
 
-bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance,
-                                  double* largest_move) const {
-  if (position.size() != reference_position.size() || rebuilds_ == 0) {
-    if (largest_move) *largest_move = INFINITY;
-    return true;
-  }
+bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance) const {
+  if (position.size() != reference_position.size()) return true;
   const std::size_t n = position.size();
   double moved2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : moved2)
   for (std::size_t i = 0; i < n; ++i) moved2 = std::max(moved2, (position[i] - reference_position[i]).squaredNorm());
-  if (largest_move) *largest_move = std::sqrt(moved2);
-  const double limit = 0.5 * skin_ - wall_allowance;
-  return limit <= 0.0 || moved2 > limit * limit;
+  return moved_too_far(moved2, wall_allowance);
 }
 
 namespace {

@@ -19,10 +19,13 @@ class NeighbourList {
 
   /// True when some particle moved more than skin/2 - wall_allowance since the last build
   /// (wall_allowance: how far the walls moved meanwhile, m), or when the particle count changed.
-  /// largest_move, if given, receives the largest displacement since the last build (m; infinite
-  /// before the first build or when the particle count changed).
-  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0,
-                     double* largest_move = nullptr) const;
+  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0) const;
+  /// The same rule for the largest squared displacement since the last build, measured by the
+  /// caller (m^2; infinite when the particle count changed).
+  bool moved_too_far(double largest_move2, double wall_allowance = 0.0) const noexcept {
+    const double limit = 0.5 * skin_ - wall_allowance;
+    return rebuilds_ == 0 || limit <= 0.0 || largest_move2 > limit * limit;
+  }
 
   /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
   void build(const ParticleStore& particles);

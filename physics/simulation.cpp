@@ -77,6 +77,7 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
 void Simulation::initialise() {
   neighbours_.build(particles_);
   after_list_build();
+  kick_drift_and_measure<false>();
   compute_wall_contacts();
   compute_pair_contacts();
   gather_and_finish(false);
@@ -101,7 +102,7 @@ void Simulation::step() {
     phase += t1 - t0;
     t0 = t1;
   };
-  kick_and_drift();
+  kick_drift_and_measure<true>();
   for (Wall& w : walls_) w.motion.advance(dt);
   lap(phase_times_.integration);
   maintain_neighbours();
@@ -131,16 +132,34 @@ void Simulation::step() {
   if (controller_) controller_->update(walls_, wall_loads_, dt);
 }
 
-void Simulation::kick_and_drift() {
+template <bool Move>
+void Simulation::kick_drift_and_measure() {
   const double dt = config_.dt;
   const std::size_t n = particles_.size();
+  const std::size_t blocks = block_count(n);
   auto& p = particles_;
+  const Vec3 g = config_.gravity;
+  const std::vector<Vec3>& reference = neighbours_.reference_position;
+  const bool built = reference.size() == n;
+  position_sums_.assign(blocks, PositionSums{});
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += 0.5 * dt * p.inv_mass[i] * p.force[i];
-    p.omega[i] += 0.5 * dt * p.inv_inertia[i] * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
+  for (std::size_t b = 0; b < blocks; ++b) {
+    PositionSums s;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) {
+      if constexpr (Move) {
+        p.velocity[i] += 0.5 * dt * p.inv_mass[i] * p.force[i];
+        p.omega[i] += 0.5 * dt * p.inv_inertia[i] * p.torque[i];
+        p.position[i] += dt * p.velocity[i];
+      }
+      s.potential -= p.mass[i] * g.dot(p.position[i]);
+      s.probe += p.position[i].sum();
+      if (built) s.moved2 = std::max(s.moved2, (p.position[i] - reference[i]).squaredNorm());
+    }
+    position_sums_[b] = s;
   }
+  largest_move2_ = built ? 0.0 : INFINITY;
+  for (const PositionSums& s : position_sums_) largest_move2_ = std::max(largest_move2_, s.moved2);
 }
 
 void Simulation::maintain_neighbours() {
@@ -149,8 +168,8 @@ void Simulation::maintain_neighbours() {
     wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(wall_pose_at_build_[k], walls_[k].motion,
                                                                       walls_[k].spin_radius()));
   const bool resort = config_.resort_every_steps > 0 && step_ > 0 && step_ % config_.resort_every_steps == 0;
-  double ball_moved = INFINITY;
-  if (!neighbours_.needs_rebuild(particles_.position, wall_moved, &ball_moved) && !resort) return;
+  double ball_moved = std::sqrt(largest_move2_);
+  if (!neighbours_.moved_too_far(largest_move2_, wall_moved) && !resort) return;
   if (resort) {
     particles_.permute(neighbours_.cell_order(particles_));
     ball_moved = INFINITY;  // the clearances belong to the old storage order
@@ -529,7 +548,7 @@ void Simulation::gather_and_finish_as(bool kick) {
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     BlockSums s;
-    double probe = 0.0;  ///< sum of the positions: not finite as soon as one is not
+    const double probe = position_sums_[b].probe;
     const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 f = p.force[i] + p.mass[i] * g;
@@ -577,8 +596,6 @@ void Simulation::gather_and_finish_as(bool kick) {
       // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
       // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
       s.gravity_correction += p.mass[i] * (2.0 * a.dot(g) - g2);
-      s.potential -= p.mass[i] * g.dot(p.position[i]);
-      probe += p.position[i].sum();
     }
     // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
     if (!std::isfinite(0.0 * probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
@@ -589,10 +606,11 @@ void Simulation::gather_and_finish_as(bool kick) {
     sums[b] = s;
   }
   BlockSums total;
+  double potential = 0.0;  // J, - sum m g.x
   for (std::size_t b = 0; b < blocks; ++b) {
     total.kinetic_t += sums[b].kinetic_t;
     total.kinetic_r += sums[b].kinetic_r;
-    total.potential += sums[b].potential;
+    potential += position_sums_[b].potential;
     total.damp_back += sums[b].damp_back;
     total.damp_forward += sums[b].damp_forward;
     total.gravity_correction += sums[b].gravity_correction;
@@ -600,8 +618,8 @@ void Simulation::gather_and_finish_as(bool kick) {
   }
   ledger_.kinetic_translation = total.kinetic_t;
   ledger_.kinetic_rotation = total.kinetic_r;
-  if (!initialised_) gravity_potential0_ = total.potential;
-  ledger_.gravity_work = gravity_potential0_ - total.potential;
+  if (!initialised_) gravity_potential0_ = potential;
+  ledger_.gravity_work = gravity_potential0_ - potential;
   if (initialised_) {
     step_damping_ -= 0.5 * dt * (previous_damping_power_forward_ + total.damp_back);
     step_damping_ += 0.5 * dt * (previous_wall_dashpot_power_ + wall_dashpot_power_);

@@ -119,7 +119,7 @@ class Simulation {
   /// Partial sums of one block of particles (reductions combine blocks in order).
   struct BlockSums {
     double spring = 0, slip = 0;
-    double kinetic_t = 0, kinetic_r = 0, potential = 0, damp_back = 0, damp_forward = 0;
+    double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0;
     double gravity_correction = 0; ///< sum of m (2 a.g - g^2): corrects the time-centred kinetic energy to
                                    ///< leave gravity's acceleration out (kg m^2/s^4), for the guard
     double wall_dashpot_power = 0; ///< power of the walls' dashpot forces on the particles (W)
@@ -128,12 +128,21 @@ class Simulation {
     int overlap_wall = -1;
     std::uint32_t nonfinite = UINT32_MAX;
   };
+  /// Sums over one block of particles of what depends on the positions only.
+  struct PositionSums {
+    double potential = 0;  ///< - sum m g.x (J)
+    double probe = 0;      ///< sum of the coordinates: not finite as soon as one is not (m)
+    double moved2 = 0;     ///< largest squared displacement since the list build (m^2)
+  };
   struct OverlapRecord {
     double fraction = 0.0;
     std::uint32_t a = 0, b = 0;  ///< ids; b = UINT32_MAX for a wall contact
     int wall = -1;
   };
-  void kick_and_drift();
+  /// With Move: half kick and drift of every ball. Always: the position sums of every block
+  /// (position_sums_) and the largest squared displacement since the list build (largest_move2_).
+  template <bool Move>
+  void kick_drift_and_measure();
   void maintain_neighbours();
   /// Derived state of a new list: wall candidates, cross-region reverse slots, wall poses at build.
   /// ball_moved: the largest ball displacement since the previous build (m), infinite when the
@@ -159,6 +168,8 @@ class Simulation {
   std::vector<RigidMotion> wall_pose_at_build_;
   std::vector<FrozenPose> poses_;               ///< wall poses of the current step
   std::vector<BlockSums> block_sums_;           ///< scratch of the reductions
+  std::vector<PositionSums> position_sums_;     ///< per block, of the current positions
+  double largest_move2_ = INFINITY;             ///< m^2, see kick_drift_and_measure()
   std::vector<WallLoad> block_loads_;           ///< scratch: wall loads per block
   NeighbourList neighbours_;
   EnergyLedger ledger_;
