@@ -142,6 +142,12 @@ void Simulation::kick_drift_and_measure() {
   const std::vector<Vec3>& reference = neighbours_.reference_position;
   const bool built = reference.size() == n;
   position_sums_.assign(blocks, PositionSums{});
+  // The step's forces are summed from zero: wall contacts (of the balls with candidates only), pairs, gather.
+  const bool viscous = config_.wall_contact.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
+  if (viscous) {
+    dashpot_force_.resize(n);
+    dashpot_torque_.resize(n);
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     PositionSums s;
@@ -151,6 +157,12 @@ void Simulation::kick_drift_and_measure() {
         p.velocity[i] += 0.5 * dt * p.inv_mass[i] * p.force[i];
         p.omega[i] += 0.5 * dt * p.inv_inertia[i] * p.torque[i];
         p.position[i] += dt * p.velocity[i];
+      }
+      p.force[i].setZero();
+      p.torque[i].setZero();
+      if (viscous) {
+        dashpot_force_[i].setZero();
+        dashpot_torque_[i].setZero();
       }
       s.potential -= p.mass[i] * g.dot(p.position[i]);
       s.probe += p.position[i].sum();
@@ -238,6 +250,14 @@ void Simulation::update_wall_candidates(double ball_moved) {
     if (mask == 0)
       for (WallHistorySlot& slot : particles_.wall_history[i]) slot = WallHistorySlot{};
   }
+  const std::size_t blocks = block_count(n);
+  wall_balls_.clear();
+  wall_ball_start_.assign(blocks + 1, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+      if (wall_candidates_[i]) wall_balls_.push_back(static_cast<std::uint32_t>(i));
+    wall_ball_start_[b + 1] = static_cast<std::uint32_t>(wall_balls_.size());
+  }
 }
 
 void Simulation::compute_wall_contacts() {
@@ -252,11 +272,7 @@ void Simulation::compute_wall_contacts() {
   std::vector<WallLoad>& loads = block_loads_;
   loads.assign(blocks * nw, WallLoad{});
   const LinearContactLaw& law = config_.wall_contact;
-  const bool viscous = law.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
-  if (viscous) {
-    dashpot_force_.resize(n);
-    dashpot_torque_.resize(n);
-  }
+  const bool viscous = !dashpot_force_.empty();
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
   if (observer) observer->begin_step(static_cast<int>(std::max(blocks, kPairRegions)));
   poses_.clear();
@@ -267,11 +283,11 @@ void Simulation::compute_wall_contacts() {
     const int lane = static_cast<int>(b);
     BlockSums s;
     WallLoad* block_loads = loads.data() + b * nw;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
+    // Only balls with wall candidates: the others keep the zero force that the kick left them.
+    for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
+      const std::uint32_t i = wall_balls_[c];
       Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fd = Vec3::Zero(), td = Vec3::Zero();
-      const std::uint32_t candidates = wall_candidates_[i];
-      std::uint32_t mask = candidates;
+      std::uint32_t mask = wall_candidates_[i];
       WallHistory& history = p.wall_history[i];
       unsigned touched = 0;
       const double r = p.radius[i];
@@ -322,12 +338,12 @@ void Simulation::compute_wall_contacts() {
             s.overlap_wall = w;
           }
           if (observer)
-            observer->on_wall(lane, {static_cast<std::uint32_t>(i), w, sp.feature, sp.point, nrm,
+            observer->on_wall(lane, {i, w, sp.feature, sp.point, nrm,
                                         res.normal_force, res.slip_energy});
         });
       }
       // A ball without candidates had its histories cleared when its mask emptied.
-      for (int k = 0; k < kWallSlots && candidates; ++k)
+      for (int k = 0; k < kWallSlots; ++k)
         if (!(touched & (1u << k)) && history[k].key >= 0) {
           history[k].key = -1;
           history[k].shear.setZero();
@@ -634,7 +650,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(wall_clearance_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

@@ -181,6 +181,8 @@ class Simulation {
   /// list build (m), rounded down. A wall that was far away needs no exact query at the next build
   /// while the bound minus the ball's and the wall's motion since then still exceeds the skin.
   std::vector<float> wall_clearance_;
+  std::vector<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
+  std::vector<std::uint32_t> wall_ball_start_;  ///< per reduction block: its first entry in wall_balls_
   /// What one neighbour-list entry contributes to its two particles in the current step.
   /// The row particle's share is added to its force and torque in the pair loop itself. Records are
   /// stored in reverse-list order (NeighbourList::reverse_slot), so the gather reads them contiguously.
