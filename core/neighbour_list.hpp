@@ -47,8 +47,8 @@ class NeighbourList {
   /// reverse_offset[j] .. reverse_offset[j+1], in increasing row order; entry e owns slot reverse_slot[e].
   std::vector<std::uint32_t> reverse_offset{0};
   std::vector<std::uint32_t> reverse_slot;
-  /// Per reverse slot: 1 while the pair may be in contact, so that its contact record may be
-  /// non-zero. build() sets every slot; the contact loop clears a slot when its pair is apart.
+  /// Per entry: 1 while the pair may be in contact, so that its history and contact record may be
+  /// non-zero. build() sets every entry; the contact loop clears an entry when its pair is apart.
   std::vector<std::uint8_t> touching;
   /// Positions at the last build (m).
   std::vector<Vec3> reference_position;

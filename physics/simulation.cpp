@@ -192,22 +192,38 @@ void Simulation::maintain_neighbours() {
 
 void Simulation::after_list_build(double ball_moved) {
   update_wall_candidates(ball_moved);
-  index_cross_region_slots();
+  index_cross_region_records();
   wall_pose_at_build_.clear();
   for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
 }
 
-void Simulation::index_cross_region_slots() {
+void Simulation::index_cross_region_records() {
   const auto& nl = neighbours_;
   const std::size_t n = particles_.size();
-  std::vector<std::uint32_t>& end = reverse_cross_end_;
-  end.assign(nl.reverse_offset.begin(), nl.reverse_offset.end() - 1);
-  // A partner's reverse list runs in increasing row order, so the rows of earlier regions come first.
+  std::vector<std::uint32_t>& offset = cross_record_offset_;
+  offset.assign(n + 1, 0);
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     const std::size_t region_end = region_begin(r + 1, n);
     for (std::size_t i = region_begin(r, n); i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
-        if (nl.partner[e] >= region_end) ++end[nl.partner[e]];
+        if (nl.partner[e] >= region_end) ++offset[nl.partner[e] + 1];
+  }
+  for (std::size_t j = 0; j < n; ++j) offset[j + 1] += offset[j];
+  // A partner's reverse list runs in increasing row order, so the rows of earlier regions come
+  // first: the k-th slot of j's reverse list is j's k-th record.
+  entry_record_.assign(nl.pair_count(), kNoRecord);
+  for (std::size_t r = 0; r < kPairRegions; ++r) {
+    const std::size_t region_end = region_begin(r + 1, n);
+    for (std::size_t i = region_begin(r, n); i < region_end; ++i)
+      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
+        const std::uint32_t j = nl.partner[e];
+        if (j >= region_end) entry_record_[e] = offset[j] + (nl.reverse_slot[e] - nl.reverse_offset[j]);
+      }
+  }
+  pair_terms_.resize(offset[n]);
+  if (config_.particle_contact.viscous_ratio > 0.0) {
+    pair_dashpot_force_.resize(offset[n]);
+    pair_dashpot_torque_.resize(offset[n]);
   }
 }
 
@@ -396,12 +412,6 @@ void Simulation::compute_pair_contacts_as() {
   auto& p = particles_;
   auto& nl = neighbours_;
   const std::size_t n = p.size();
-  const std::size_t entries = nl.pair_count();
-  pair_terms_.resize(entries);
-  if constexpr (Viscous) {
-    pair_dashpot_force_.resize(entries);
-    pair_dashpot_torque_.resize(entries);
-  }
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(kPairRegions, BlockSums{});
   const double dt = initialised_ ? config_.dt : 0.0;
@@ -431,15 +441,15 @@ void Simulation::compute_pair_contacts_as() {
           const std::uint32_t j = nl.partner[e];
           const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
           const Vec3 tj(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
-          const std::uint32_t slot = nl.reverse_slot[e];
-          const bool inside = j < region_end;
+          const std::uint32_t record = entry_record_[e];
+          const bool inside = record == kNoRecord;
           if (inside) {
             p.force[j] -= fk;
             p.torque[j] += tj;
           } else {
-            pair_terms_[slot] = {fk, tj};
+            pair_terms_[record] = {fk, tj};
           }
-          nl.touching[slot] = 1;
+          nl.touching[e] = 1;
           f += fk;
           tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
           if constexpr (Viscous) {
@@ -449,8 +459,8 @@ void Simulation::compute_pair_contacts_as() {
               dashpot_force_[j] -= dfk;
               dashpot_torque_[j] += dtj;
             } else {
-              pair_dashpot_force_[slot] = dfk;
-              pair_dashpot_torque_[slot] = dtj;
+              pair_dashpot_force_[record] = dfk;
+              pair_dashpot_torque_[record] = dtj;
             }
             dashpot_force_[i] += dfk;
             dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
@@ -486,15 +496,14 @@ void Simulation::compute_pair_contacts_as() {
         const double dist2 = d.squaredNorm();
         if (dist2 >= reach * reach) {
           // Apart: history and record are cleared once, when the contact ends (or after a rebuild).
-          const std::uint32_t slot = nl.reverse_slot[e];
-          if (nl.touching[slot]) {
-            nl.touching[slot] = 0;
+          if (nl.touching[e]) {
+            nl.touching[e] = 0;
             nl.shear[e].setZero();
-            if (j >= region_end) {
-              pair_terms_[slot] = PairTerm{};
+            if (const std::uint32_t record = entry_record_[e]; record != kNoRecord) {
+              pair_terms_[record] = PairTerm{};
               if constexpr (Viscous) {
-                pair_dashpot_force_[slot].setZero();
-                pair_dashpot_torque_[slot].setZero();
+                pair_dashpot_force_[record].setZero();
+                pair_dashpot_torque_[record].setZero();
               }
             }
           }
@@ -549,7 +558,6 @@ void Simulation::gather_and_finish(bool kick) {
 template <Simulation::Damping Model>
 void Simulation::gather_and_finish_as(bool kick) {
   auto& p = particles_;
-  const auto& nl = neighbours_;
   const std::size_t n = p.size();
   const std::size_t blocks = block_count(n);
   std::vector<BlockSums>& sums = block_sums_;
@@ -569,8 +577,7 @@ void Simulation::gather_and_finish_as(bool kick) {
     for (std::size_t i = begin; i < end; ++i) {
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
-      for (std::uint32_t k = nl.reverse_offset[i]; k < reverse_cross_end_[i]; ++k) {
-        if (!nl.touching[k]) continue;  // its record is zero
+      for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {  // zero when apart
         const PairTerm& t = pair_terms_[k];
         f -= t.force;
         tq += t.partner_torque;
@@ -588,7 +595,7 @@ void Simulation::gather_and_finish_as(bool kick) {
           fd = dashpot_force_[i];
           md = dashpot_torque_[i];
           if (pair_dashpots)  // the ball-ball law is viscous too
-            for (std::uint32_t k = nl.reverse_offset[i]; k < reverse_cross_end_[i]; ++k) {
+            for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {
               fd -= pair_dashpot_force_[k];
               md += pair_dashpot_torque_[k];
             }
@@ -650,7 +657,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(reverse_cross_end_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(cross_record_offset_) + held(entry_record_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

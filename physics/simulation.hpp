@@ -149,7 +149,7 @@ class Simulation {
   /// particles were re-ordered or no previous build exists.
   void after_list_build(double ball_moved = INFINITY);
   void update_wall_candidates(double ball_moved);
-  void index_cross_region_slots();
+  void index_cross_region_records();
   void compute_wall_contacts();
   void compute_pair_contacts();
   template <bool Viscous>
@@ -183,20 +183,23 @@ class Simulation {
   std::vector<float> wall_clearance_;
   std::vector<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
   std::vector<std::uint32_t> wall_ball_start_;  ///< per reduction block: its first entry in wall_balls_
-  /// What one neighbour-list entry contributes to its two particles in the current step.
-  /// The row particle's share is added to its force and torque in the pair loop itself. Records are
-  /// stored in reverse-list order (NeighbourList::reverse_slot), so the gather reads them contiguously.
+  /// What one neighbour-list entry across pair regions contributes to its partner in the current
+  /// step (the row particle's share is added to its force and torque in the pair loop itself).
+  /// Records are stored grouped by partner in reverse-list order, so the gather reads them contiguously.
   struct PairTerm {
     Vec3 force = Vec3::Zero();           ///< on the row particle (N); the partner gets -force
     Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
-  std::vector<PairTerm> pair_terms_;           ///< per reverse slot; written for pairs across pair regions only
-  /// Per particle j: its reverse slots reverse_offset[j] .. reverse_cross_end_[j] belong to rows of
-  /// earlier pair regions (a prefix, the slots run in row order); only they hold records.
-  std::vector<std::uint32_t> reverse_cross_end_;
+  std::vector<PairTerm> pair_terms_;           ///< per record
+  /// Per particle j: the records of its pairs with rows of earlier pair regions are
+  /// cross_record_offset_[j] .. cross_record_offset_[j+1] (size n + 1).
+  std::vector<std::uint32_t> cross_record_offset_;
+  /// Per neighbour-list entry: its record when the partner lies in another pair region, else kNoRecord.
+  std::vector<std::uint32_t> entry_record_;
+  static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
-  std::vector<Vec3> pair_dashpot_force_;        ///< per reverse slot, viscous ball-ball law only: dashpot part of the force (N)
-  std::vector<Vec3> pair_dashpot_torque_;       ///< per reverse slot, viscous ball-ball law only: its torque on the partner
+  std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
+  std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
                                                 ///< and of its own list row (N)
   std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
