@@ -70,6 +70,7 @@ void NeighbourList::build(const ParticleStore& particles) {
   grid_.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
   cell_position_.resize(n);
   cell_radius_.resize(n);
+#pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     cell_position_[k] = particles.position[grid_.cell_particles[k]];
     cell_radius_[k] = particles.radius[grid_.cell_particles[k]];
@@ -98,8 +99,13 @@ void NeighbourList::build(const ParticleStore& particles) {
     {
       for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
       partner.resize(row_offset[n]);
+      shear.resize(row_offset[n]);
+      touching.resize(row_offset[n]);
     }
-    std::copy(mine.begin(), mine.end(), partner.begin() + row_offset[begin]);
+    const std::ptrdiff_t first = row_offset[begin], last = row_offset[end];
+    std::copy(mine.begin(), mine.end(), partner.begin() + first);
+    std::fill(shear.begin() + first, shear.begin() + last, Vec3::Zero());
+    std::fill(touching.begin() + first, touching.begin() + last, std::uint8_t{1});
   }
 
   reverse_offset.assign(n + 1, 0);
@@ -110,11 +116,14 @@ void NeighbourList::build(const ParticleStore& particles) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) reverse_slot[e] = fill[partner[e]]++;
 
-  shear.assign(partner.size(), Vec3::Zero());
-  touching.assign(partner.size(), 1);
   carry_history(particles, old_row_id, old_partner_id, old_shear);
-  reference_position = particles.position;
-  previous_id_ = particles.id;
+  reference_position.resize(n);
+  previous_id_.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    reference_position[i] = particles.position[i];
+    previous_id_[i] = particles.id[i];
+  }
   ++rebuilds_;
 }
 

@@ -202,22 +202,27 @@ void Simulation::index_cross_region_records() {
   const std::size_t n = particles_.size();
   std::vector<std::uint32_t>& offset = cross_record_offset_;
   offset.assign(n + 1, 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     const std::size_t region_end = region_begin(r + 1, n);
     for (std::size_t i = region_begin(r, n); i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
-        if (nl.partner[e] >= region_end) ++offset[nl.partner[e] + 1];
+        if (nl.partner[e] >= region_end) {
+#pragma omp atomic
+          ++offset[nl.partner[e] + 1];
+        }
   }
   for (std::size_t j = 0; j < n; ++j) offset[j + 1] += offset[j];
   // A partner's reverse list runs in increasing row order, so the rows of earlier regions come
   // first: the k-th slot of j's reverse list is j's k-th record.
-  entry_record_.assign(nl.pair_count(), kNoRecord);
+  entry_record_.resize(nl.pair_count());
+#pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     const std::size_t region_end = region_begin(r + 1, n);
     for (std::size_t i = region_begin(r, n); i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
         const std::uint32_t j = nl.partner[e];
-        if (j >= region_end) entry_record_[e] = offset[j] + (nl.reverse_slot[e] - nl.reverse_offset[j]);
+        entry_record_[e] = j >= region_end ? offset[j] + (nl.reverse_slot[e] - nl.reverse_offset[j]) : kNoRecord;
       }
   }
   pair_terms_.resize(offset[n]);
