@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -89,14 +90,24 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
 
   std::vector<Case> cases;
-  for (double f : {0.05, 0.1, 0.2, 0.4}) cases.push_back({"dt", "dt " + std::to_string(f).substr(0, 4) + " dt_crit", f});
+  auto make_case = [](std::string group, std::string label) {
+    Case c;
+    c.group = std::move(group);
+    c.label = std::move(label);
+    return c;
+  };
+  for (double f : {0.05, 0.1, 0.2, 0.4}) {
+    Case c = make_case("dt", "dt " + std::to_string(f).substr(0, 4) + " dt_crit");
+    c.dt_fraction = f;
+    cases.push_back(c);
+  }
   for (double d : {0.0035, 0.005, 0.007}) {
-    Case c{"diameter", std::to_string(d * 1e3).substr(0, 3) + " mm"};
+    Case c = make_case("diameter", std::to_string(d * 1e3).substr(0, 3) + " mm");
     c.diameter = d;
     cases.push_back(c);
   }
   for (double k : {4.0, 2.0, 1.0, 0.5}) {
-    Case c{"stiffness", "k x" + std::to_string(k).substr(0, 3)};
+    Case c = make_case("stiffness", "k x" + std::to_string(k).substr(0, 3));
     c.stiffness_scale = k;
     cases.push_back(c);
   }
