@@ -180,8 +180,8 @@ void Simulation::maintain_neighbours() {
     wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(wall_pose_at_build_[k], walls_[k].motion,
                                                                       walls_[k].spin_radius()));
   const bool resort = config_.resort_every_steps > 0 && step_ > 0 && step_ % config_.resort_every_steps == 0;
-  double ball_moved = std::sqrt(largest_move2_);
   if (!neighbours_.moved_too_far(largest_move2_, wall_moved) && !resort) return;
+  double ball_moved = std::sqrt(largest_move2_);
   if (resort) {
     particles_.permute(neighbours_.cell_order(particles_));
     ball_moved = INFINITY;  // the clearances belong to the old storage order
@@ -433,7 +433,7 @@ void Simulation::compute_pair_contacts_as() {
     const std::size_t region_end = region_begin(r + 1, n);
     // Evaluates the batch, then books its lanes in list order: each row's share onto its own
     // force and torque, the partner's share onto the partner when it lies in this region, else into
-    // the entry's record at its reverse slot (summed in the gather).
+    // the entry's record (summed in the gather).
     auto flush = [&]() __attribute__((noinline)) {
       batch.evaluate<Viscous>(law, dt);
       for (int k = 0; k < batch.count;) {

@@ -8,7 +8,7 @@
 /// pair over the half list, in fixed regions of consecutive particles, each region owned by one
 /// thread: a pair inside a region is added to both particles at once, a pair across regions writes
 /// the partner's share into the entry's record; a second loop over particles then gathers, in a
-/// fixed order, the records of its reverse list. Only scalar energy sums and wall loads are reduced
+/// fixed order, its records from other regions. Only scalar energy sums and wall loads are reduced
 /// across threads.
 #include <cmath>
 #include <cstdint>
@@ -144,7 +144,7 @@ class Simulation {
   template <bool Move>
   void kick_drift_and_measure();
   void maintain_neighbours();
-  /// Derived state of a new list: wall candidates, cross-region reverse slots, wall poses at build.
+  /// Derived state of a new list: wall candidates, cross-region records, wall poses at build.
   /// ball_moved: the largest ball displacement since the previous build (m), infinite when the
   /// particles were re-ordered or no previous build exists.
   void after_list_build(double ball_moved = INFINITY);
@@ -179,7 +179,7 @@ class Simulation {
   std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
   /// Per particle and wall [i * walls + w]: a lower bound of (signed distance - radius) at the last
   /// list build (m), rounded down. A wall that was far away needs no exact query at the next build
-  /// while the bound minus the ball's and the wall's motion since then still exceeds the skin.
+  /// while the bound minus the ball's and the wall's motion since then still exceeds half the skin.
   std::vector<float> wall_clearance_;
   std::vector<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
   std::vector<std::uint32_t> wall_ball_start_;  ///< per reduction block: its first entry in wall_balls_
