@@ -30,11 +30,6 @@ std::size_t region_begin(std::size_t r, std::size_t n) { return r * n / kPairReg
 
 double sign(double x) { return (x > 0.0) - (x < 0.0); }
 
-Vec3 local_damping(const Vec3& f, const Vec3& v, double alpha) {
-  return {-alpha * std::abs(f.x()) * sign(v.x()), -alpha * std::abs(f.y()) * sign(v.y()),
-          -alpha * std::abs(f.z()) * sign(v.z())};
-}
-
 std::string format_vec(const Vec3& x) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
@@ -134,13 +129,9 @@ void Simulation::step() {
 
 template <bool Move>
 void Simulation::kick_drift_and_measure() {
-  const double dt = config_.dt;
   const std::size_t n = particles_.size();
   const std::size_t blocks = block_count(n);
-  auto& p = particles_;
-  const Vec3 g = config_.gravity;
-  const std::vector<Vec3>& reference = neighbours_.reference_position;
-  const bool built = reference.size() == n;
+  const bool built = neighbours_.reference_position.size() == n;
   position_sums_.assign(blocks, PositionSums{});
   // The step's forces are summed from zero: wall contacts (of the balls with candidates only), pairs, gather.
   const bool viscous = config_.wall_contact.viscous_ratio > 0.0 || config_.particle_contact.viscous_ratio > 0.0;
@@ -150,28 +141,58 @@ void Simulation::kick_drift_and_measure() {
   }
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
-    PositionSums s;
-    const std::size_t end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = b * kBlock; i < end; ++i) {
-      if constexpr (Move) {
-        p.velocity[i] += 0.5 * dt * p.inv_mass[i] * p.force[i];
-        p.omega[i] += 0.5 * dt * p.inv_inertia[i] * p.torque[i];
-        p.position[i] += dt * p.velocity[i];
-      }
-      p.force[i].setZero();
-      p.torque[i].setZero();
-      if (viscous) {
-        dashpot_force_[i].setZero();
-        dashpot_torque_[i].setZero();
-      }
-      s.potential -= p.mass[i] * g.dot(p.position[i]);
-      s.probe += p.position[i].sum();
-      if (built) s.moved2 = std::max(s.moved2, (p.position[i] - reference[i]).squaredNorm());
+    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+    if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
+    else drift_balls<Move, false>(begin, end, position_sums_[b]);
+    if (viscous) {
+      std::fill(dashpot_force_.begin() + begin, dashpot_force_.begin() + end, Vec3::Zero());
+      std::fill(dashpot_torque_.begin() + begin, dashpot_torque_.begin() + end, Vec3::Zero());
     }
-    position_sums_[b] = s;
   }
   largest_move2_ = built ? 0.0 : INFINITY;
   for (const PositionSums& s : position_sums_) largest_move2_ = std::max(largest_move2_, s.moved2);
+}
+
+template <bool Move, bool Built>
+void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
+  auto& p = particles_;
+  const double dt = config_.dt;
+  const double half_dt = 0.5 * dt;
+  const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
+  // Plain components (x, y, z of ball i at 3 i .. 3 i + 2), so that the loop vectorises.
+  double* const position = p.position.front().data();
+  double* const velocity = p.velocity.front().data();
+  double* const omega = p.omega.front().data();
+  double* const force = p.force.front().data();
+  double* const torque = p.torque.front().data();
+  const double* const mass = p.mass.data();
+  const double* const inv_mass = p.inv_mass.data();
+  const double* const inv_inertia = p.inv_inertia.data();
+  const double* const reference = Built ? neighbours_.reference_position.front().data() : nullptr;
+  double potential = 0, probe = 0, moved2 = 0;
+#pragma omp simd reduction(+ : potential, probe) reduction(max : moved2)
+  for (std::size_t i = begin; i < end; ++i) {
+    double x[3], height = 0, sum = 0, d2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      x[c] = position[3 * i + c];
+      if constexpr (Move) {
+        const double v = velocity[3 * i + c] + half_dt * inv_mass[i] * force[3 * i + c];
+        omega[3 * i + c] += half_dt * inv_inertia[i] * torque[3 * i + c];
+        velocity[3 * i + c] = v;
+        x[c] += dt * v;
+        position[3 * i + c] = x[c];
+      }
+      force[3 * i + c] = 0.0;
+      torque[3 * i + c] = 0.0;
+      height += g[c] * x[c];
+      sum += x[c];
+      if constexpr (Built) d2 += (x[c] - reference[3 * i + c]) * (x[c] - reference[3 * i + c]);
+    }
+    potential -= mass[i] * height;
+    probe += sum;
+    moved2 = std::max(moved2, d2);
+  }
+  sums = {potential, probe, moved2};
 }
 
 void Simulation::maintain_neighbours() {
@@ -213,6 +234,9 @@ void Simulation::index_cross_region_records() {
         }
   }
   for (std::size_t j = 0; j < n; ++j) offset[j + 1] += offset[j];
+  cross_balls_.clear();
+  for (std::size_t j = 0; j < n; ++j)
+    if (offset[j] != offset[j + 1]) cross_balls_.push_back(static_cast<std::uint32_t>(j));
   // A partner's reverse list runs in increasing row order, so the rows of earlier regions come
   // first: the k-th slot of j's reverse list is j's k-th record.
   entry_record_.resize(nl.pair_count());
@@ -560,6 +584,88 @@ void Simulation::gather_and_finish(bool kick) {
   else gather_and_finish_as<Damping::none>(kick);
 }
 
+template <Simulation::Damping Model, bool Kick>
+void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
+  auto& p = particles_;
+  const double dt = config_.dt;
+  const double half_dt = 0.5 * dt;
+  const double alpha = config_.local_damping;
+  const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
+  const double quarter_dt2 = 0.25 * dt * dt;
+  const double g2 = config_.gravity.squaredNorm();
+  // Plain components (x, y, z of ball i at 3 i .. 3 i + 2), so that the loop vectorises.
+  double* const force = p.force.front().data();
+  double* const torque = p.torque.front().data();
+  double* const velocity = p.velocity.front().data();
+  double* const omega = p.omega.front().data();
+  const double* const mass = p.mass.data();
+  const double* const inv_mass = p.inv_mass.data();
+  const double* const inv_inertia = p.inv_inertia.data();
+  const std::uint32_t* const record = cross_record_offset_.data();
+  const double* const dashpot_f = Model == Damping::viscous ? dashpot_force_.front().data() : nullptr;
+  const double* const dashpot_t = Model == Damping::viscous ? dashpot_torque_.front().data() : nullptr;
+  double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0, gravity_correction = 0;
+#pragma omp simd reduction(+ : kinetic_t, kinetic_r, damp_back, damp_forward, gravity_correction)
+  for (std::size_t i = begin; i < end; ++i) {
+    // A ball with records has its gravity already (gather_and_finish_as); x + 0 * y = x.
+    const double weight = (record[i] == record[i + 1]) * mass[i];
+    double f[3], tq[3], v[3], w[3];
+    for (int c = 0; c < 3; ++c) {
+      f[c] = force[3 * i + c] + weight * g[c];
+      tq[c] = torque[3 * i + c];
+      v[c] = velocity[3 * i + c];
+      w[c] = omega[3 * i + c];
+    }
+    // Damping forces (local, or the contacts' dashpots) do work 1/2 (F_n + F_n+1).dx over a step:
+    // the back half with v(n+1/2) now, the forward half with v(n+3/2) = v(n+1/2) + dt a_n.
+    if constexpr (Model != Damping::none) {
+      double fd[3], md[3];
+      for (int c = 0; c < 3; ++c) {
+        if constexpr (Model == Damping::local) {
+          fd[c] = -alpha * std::abs(f[c]) * sign(v[c]);
+          md[c] = -alpha * std::abs(tq[c]) * sign(w[c]);
+          f[c] += fd[c];
+          tq[c] += md[c];
+        } else {
+          fd[c] = dashpot_f[3 * i + c];
+          md[c] = dashpot_t[3 * i + c];
+        }
+      }
+      for (int c = 0; c < 3; ++c) {
+        damp_back += fd[c] * v[c] + md[c] * w[c];
+        damp_forward += fd[c] * (v[c] + dt * inv_mass[i] * f[c]) + md[c] * (w[c] + dt * inv_inertia[i] * tq[c]);
+      }
+    }
+    double v2 = 0, w2 = 0, a2 = 0, alpha2 = 0, ag = 0;
+    for (int c = 0; c < 3; ++c) {
+      force[3 * i + c] = f[c];
+      torque[3 * i + c] = tq[c];
+      if constexpr (Kick) {
+        v[c] += half_dt * inv_mass[i] * f[c];
+        w[c] += half_dt * inv_inertia[i] * tq[c];
+        velocity[3 * i + c] = v[c];
+        omega[3 * i + c] = w[c];
+      }
+      const double a = inv_mass[i] * f[c], alpha_rot = inv_inertia[i] * tq[c];
+      v2 += v[c] * v[c];
+      w2 += w[c] * w[c];
+      a2 += a * a;
+      alpha2 += alpha_rot * alpha_rot;
+      ag += a * g[c];
+    }
+    kinetic_t += 0.5 * mass[i] * (v2 - quarter_dt2 * a2);
+    kinetic_r += 0.5 / inv_inertia[i] * (w2 - quarter_dt2 * alpha2);
+    // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
+    // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
+    gravity_correction += mass[i] * (2.0 * ag - g2);
+  }
+  sums.kinetic_t = kinetic_t;
+  sums.kinetic_r = kinetic_r;
+  sums.damp_back = damp_back;
+  sums.damp_forward = damp_forward;
+  sums.gravity_correction = gravity_correction;
+}
+
 template <Simulation::Damping Model>
 void Simulation::gather_and_finish_as(bool kick) {
   auto& p = particles_;
@@ -567,19 +673,19 @@ void Simulation::gather_and_finish_as(bool kick) {
   const std::size_t blocks = block_count(n);
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(blocks, BlockSums{});
-  const double dt = config_.dt;
-  const double alpha = config_.local_damping;
   const Vec3 g = config_.gravity;
-  const double quarter_dt2 = 0.25 * dt * dt;
-  const double g2 = g.squaredNorm();
   const bool pair_dashpots = config_.particle_contact.viscous_ratio > 0.0;
+  const double dt = config_.dt;
+  const double quarter_dt2 = 0.25 * dt * dt;
 
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
-    BlockSums s;
-    const double probe = position_sums_[b].probe;
-    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
-    for (std::size_t i = begin; i < end; ++i) {
+#pragma omp parallel
+  {
+    // The balls with records from earlier pair regions first: gravity and the records are added in
+    // the order of a ball without them (force + m g, then the records), so that the block loop below
+    // adds gravity only to the balls without records.
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < cross_balls_.size(); ++c) {
+      const std::uint32_t i = cross_balls_[c];
       Vec3 f = p.force[i] + p.mass[i] * g;
       Vec3 tq = p.torque[i];
       for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {  // zero when apart
@@ -587,51 +693,31 @@ void Simulation::gather_and_finish_as(bool kick) {
         f -= t.force;
         tq += t.partner_torque;
       }
-      // Damping forces (local, or the contacts' dashpots) do work 1/2 (F_n + F_n+1).dx over a step:
-      // the back half with v(n+1/2) now, the forward half with v(n+3/2) = v(n+1/2) + dt a_n.
-      if constexpr (Model != Damping::none) {
-        Vec3 fd, md;
-        if constexpr (Model == Damping::local) {
-          fd = local_damping(f, p.velocity[i], alpha);
-          md = local_damping(tq, p.omega[i], alpha);
-          f += fd;
-          tq += md;
-        } else {
-          fd = dashpot_force_[i];
-          md = dashpot_torque_[i];
-          if (pair_dashpots)  // the ball-ball law is viscous too
-            for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {
-              fd -= pair_dashpot_force_[k];
-              md += pair_dashpot_torque_[k];
-            }
-        }
-        s.damp_back += fd.dot(p.velocity[i]) + md.dot(p.omega[i]);
-        s.damp_forward += fd.dot(p.velocity[i] + dt * p.inv_mass[i] * f) +
-                          md.dot(p.omega[i] + dt * p.inv_inertia[i] * tq);
-      }
       p.force[i] = f;
       p.torque[i] = tq;
-      if (kick) {
-        p.velocity[i] += 0.5 * dt * p.inv_mass[i] * f;
-        p.omega[i] += 0.5 * dt * p.inv_inertia[i] * tq;
+      if (Model == Damping::viscous && pair_dashpots) {  // the ball-ball law is viscous too
+        Vec3 fd = dashpot_force_[i], md = dashpot_torque_[i];
+        for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {
+          fd -= pair_dashpot_force_[k];
+          md += pair_dashpot_torque_[k];
+        }
+        dashpot_force_[i] = fd;
+        dashpot_torque_[i] = md;
       }
-      const Vec3 a = p.inv_mass[i] * f;
-      const Vec3 alpha_rot = p.inv_inertia[i] * tq;
-      const double v2 = p.velocity[i].squaredNorm();
-      const double rotation = 0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - quarter_dt2 * alpha_rot.squaredNorm());
-      s.kinetic_t += 0.5 * p.mass[i] * (v2 - quarter_dt2 * a.squaredNorm());
-      s.kinetic_r += rotation;
-      // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
-      // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
-      s.gravity_correction += p.mass[i] * (2.0 * a.dot(g) - g2);
     }
-    // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
-    if (!std::isfinite(0.0 * probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
-      for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
-        if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
-              p.force[i].allFinite() && p.torque[i].allFinite()))
-          s.nonfinite = p.id[i];
-    sums[b] = s;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+      if (kick) finish_balls<Model, true>(begin, end, sums[b]);
+      else finish_balls<Model, false>(begin, end, sums[b]);
+      // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
+      BlockSums& s = sums[b];
+      if (!std::isfinite(0.0 * position_sums_[b].probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
+        for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
+          if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
+                p.force[i].allFinite() && p.torque[i].allFinite()))
+            s.nonfinite = p.id[i];
+    }
   }
   BlockSums total;
   double potential = 0.0;  // J, - sum m g.x
@@ -662,7 +748,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(cross_record_offset_) + held(entry_record_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) + held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

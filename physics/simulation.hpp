@@ -143,6 +143,9 @@ class Simulation {
   /// (position_sums_) and the largest squared displacement since the list build (largest_move2_).
   template <bool Move>
   void kick_drift_and_measure();
+  /// kick_drift_and_measure() of balls begin .. end - 1; Built: the list's reference positions exist.
+  template <bool Move, bool Built>
+  void drift_balls(std::size_t begin, std::size_t end, PositionSums& sums);
   void maintain_neighbours();
   /// Derived state of a new list: wall candidates, cross-region records, wall poses at build.
   /// ball_moved: the largest ball displacement since the previous build (m), infinite when the
@@ -158,6 +161,10 @@ class Simulation {
   void gather_and_finish(bool kick);
   template <Damping Model>
   void gather_and_finish_as(bool kick);
+  /// Finishes the step of balls begin .. end - 1 (gravity unless the ball has records, damping, the
+  /// second half kick when Kick, kinetic and damping sums into sums).
+  template <Damping Model, bool Kick>
+  void finish_balls(std::size_t begin, std::size_t end, BlockSums& sums);
   void check_guards();
   void trip(const std::string& what);
 
@@ -196,6 +203,7 @@ class Simulation {
   std::vector<std::uint32_t> cross_record_offset_;
   /// Per neighbour-list entry: its record when the partner lies in another pair region, else kNoRecord.
   std::vector<std::uint32_t> entry_record_;
+  std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
