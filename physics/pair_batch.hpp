@@ -37,6 +37,9 @@ struct PairBatch {
   Lanes dtix, dtiy, dtiz, dtjx, dtjy, dtjz;///< its torques on i and j (N m), viscous law only
   Lanes normal_force, slip, stored;        ///< N, J (slip work of the step), J (spring energy)
   Lanes overlap_fraction;                  ///< overlap / smaller radius (-)
+  // Over all lanes, from evaluate().
+  double stored_sum = 0, slip_sum = 0;     ///< J
+  double largest_overlap_fraction = 0;     ///< (-), 0 when no lane has a positive one
 
   bool full() const noexcept { return count == kSize; }
 
@@ -91,6 +94,16 @@ struct PairBatch {
       stored[k] = c.stored_energy;
       overlap_fraction[k] = overlap / std::min(ri[k], rj[k]);
     }
+    double stored_total = 0, slip_total = 0, largest = 0;
+#pragma omp simd reduction(+ : stored_total, slip_total) reduction(max : largest)
+    for (int k = 0; k < count; ++k) {
+      stored_total += stored[k];
+      slip_total += slip[k];
+      largest = std::max(largest, overlap_fraction[k]);
+    }
+    stored_sum = stored_total;
+    slip_sum = slip_total;
+    largest_overlap_fraction = largest;
   }
 };
 

@@ -460,6 +460,16 @@ void Simulation::compute_pair_contacts_as() {
     // the entry's record (summed in the gather).
     auto flush = [&]() __attribute__((noinline)) {
       batch.evaluate<Viscous>(law, dt);
+      s.spring += batch.stored_sum;
+      s.slip += batch.slip_sum;
+      if (batch.largest_overlap_fraction > s.overlap) {  // the first lane with the largest overlap
+        int k = 0;
+        while (k + 1 < batch.count && batch.overlap_fraction[k] != batch.largest_overlap_fraction) ++k;
+        s.overlap = batch.largest_overlap_fraction;
+        s.overlap_a = p.id[batch.row[k]];
+        s.overlap_b = p.id[nl.partner[batch.entry[k]]];
+        s.overlap_wall = -1;
+      }
       for (int k = 0; k < batch.count;) {
         // One run of lanes of the same row: its force and torque are summed in registers.
         const std::uint32_t i = batch.row[k];
@@ -493,14 +503,6 @@ void Simulation::compute_pair_contacts_as() {
             }
             dashpot_force_[i] += dfk;
             dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
-          }
-          s.spring += batch.stored[k];
-          s.slip += batch.slip[k];
-          if (batch.overlap_fraction[k] > s.overlap) {
-            s.overlap = batch.overlap_fraction[k];
-            s.overlap_a = p.id[i];
-            s.overlap_b = p.id[j];
-            s.overlap_wall = -1;
           }
           if (observer)
             observer->on_pair(static_cast<int>(r), {i, j,
