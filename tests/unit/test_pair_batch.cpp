@@ -93,9 +93,14 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
   else batch.evaluate<false>(law, dt);
 
   int sliding = 0;
+  double stored = 0, slip = 0, largest = 0, energy_scale = 0;
   for (int k = 0; k < batch.count; ++k) {
     const Reference r = reference(law, contacts[k], dt);
     sliding += r.res.sliding;
+    stored += r.res.stored_energy;
+    slip += r.res.slip_energy;
+    energy_scale += std::abs(r.res.stored_energy) + std::abs(r.res.slip_energy);
+    largest = std::max(largest, r.fraction);
     // Scales: the contact's force magnitude, its torque magnitude, its shear and energies.
     const double f = r.res.force.norm(), t = std::max(r.torque_i.norm(), r.torque_j.norm());
     const double s = std::max(r.shear.norm(), 1e-30);
@@ -123,6 +128,13 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
       CHECK(off(batch.dfz[k], r.res.dashpot_force.z(), f) < kTol);
     }
   }
+  // The batch's own sums and largest overlap (the pair loop books these, not the lanes): the
+  // scalar law's, to round-off of the sum (any summation order).
+  CHECK(std::abs(batch.stored_sum - stored) < kTol * energy_scale);
+  CHECK(std::abs(batch.slip_sum - slip) < kTol * energy_scale);
+  CHECK(batch.largest_overlap_fraction == Approx(largest).epsilon(kTol));
+  CHECK(std::find(batch.overlap_fraction.begin(), batch.overlap_fraction.begin() + batch.count,
+                  batch.largest_overlap_fraction) != batch.overlap_fraction.begin() + batch.count);
   // The random set holds both regimes, so both branches of the law were compared.
   CHECK(sliding > 5);
   CHECK(sliding < batch.count - 5);
