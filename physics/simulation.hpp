@@ -154,6 +154,8 @@ class Simulation {
   void update_wall_candidates(double ball_moved);
   void index_cross_region_records();
   void compute_wall_contacts();
+  template <bool ViscousLaw>
+  void compute_wall_contacts_as();
   void compute_pair_contacts();
   template <bool Viscous>
   void compute_pair_contacts_as();
