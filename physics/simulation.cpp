@@ -306,12 +306,6 @@ void Simulation::update_wall_candidates(double ball_moved) {
 }
 
 void Simulation::compute_wall_contacts() {
-  if (config_.wall_contact.viscous_ratio > 0.0) compute_wall_contacts_as<true>();
-  else compute_wall_contacts_as<false>();
-}
-
-template <bool ViscousLaw>
-void Simulation::compute_wall_contacts_as() {
   auto& p = particles_;
   const std::size_t n = p.size();
   const std::size_t nw = walls_.size();
@@ -366,7 +360,7 @@ void Simulation::compute_wall_contacts_as() {
           const double arm = r - 0.5 * overlap;
           const Vec3 wall_velocity = pose.velocity_at(sp.point);
           const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
-          const ContactResult res = law.evaluate_as<ViscousLaw>({nrm, overlap, vrel, p.mass[i]}, shear, dt);
+          const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
           f += res.force;
           tq += (-arm * nrm).cross(res.force);
           WallLoad& load = block_loads[w];

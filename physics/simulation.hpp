@@ -7,9 +7,9 @@
 /// and write only that particle's force and wall history. Particle pairs are evaluated once per
 /// pair over the half list, in fixed regions of consecutive particles, each region owned by one
 /// thread: a pair inside a region is added to both particles at once, a pair across regions writes
-/// the partner's share into the entry's record; a second loop over particles then gathers, in a
-/// fixed order, its records from other regions. Only scalar energy sums and wall loads are reduced
-/// across threads.
+/// the partner's share into the entry's record; a pass over the particles with records then
+/// gathers them in a fixed order. Only scalar energy sums and wall loads are reduced across threads
+/// (the per-ball loops are SIMD loops whose reductions, `omp simd`, touch only the ledger's sums).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -154,8 +154,6 @@ class Simulation {
   void update_wall_candidates(double ball_moved);
   void index_cross_region_records();
   void compute_wall_contacts();
-  template <bool ViscousLaw>
-  void compute_wall_contacts_as();
   void compute_pair_contacts();
   template <bool Viscous>
   void compute_pair_contacts_as();
