@@ -19,6 +19,9 @@ constexpr std::size_t kBlock = 512;
 
 std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 
+// The SIMD loops read a std::vector<Vec3> as plain x, y, z components, ball after ball.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+
 /// The pair loop splits the particles into this many regions of consecutive storage slots, the same
 /// for every thread count (so sums keep their order), and hands whole regions to the threads. A pair
 /// whose two particles lie in one region is booked onto both at once; only a pair across regions
