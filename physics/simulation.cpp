@@ -22,6 +22,25 @@ std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
 // The SIMD loops read a std::vector<Vec3> as plain x, y, z components, ball after ball.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
+/// The particle store as plain arrays for the per-ball SIMD loops: component c of ball i of a
+/// vector quantity is at [3 i + c]. Only for a non-empty store.
+struct PlainBalls {
+  double* position;
+  double* velocity;
+  double* omega;
+  double* force;
+  double* torque;
+  const double* mass;
+  const double* inv_mass;
+  const double* inv_inertia;
+};
+
+PlainBalls plain_balls(ParticleStore& p) {
+  return {p.position.front().data(), p.velocity.front().data(), p.omega.front().data(),
+          p.force.front().data(),    p.torque.front().data(),   p.mass.data(),
+          p.inv_mass.data(),         p.inv_inertia.data()};
+}
+
 /// The pair loop splits the particles into this many regions of consecutive storage slots, the same
 /// for every thread count (so sums keep their order), and hands whole regions to the threads. A pair
 /// whose two particles lie in one region is booked onto both at once; only a pair across regions
@@ -158,19 +177,10 @@ void Simulation::kick_drift_and_measure() {
 
 template <bool Move, bool Built>
 void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
-  auto& p = particles_;
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
-  // Plain components (x, y, z of ball i at 3 i .. 3 i + 2), so that the loop vectorises.
-  double* const position = p.position.front().data();
-  double* const velocity = p.velocity.front().data();
-  double* const omega = p.omega.front().data();
-  double* const force = p.force.front().data();
-  double* const torque = p.torque.front().data();
-  const double* const mass = p.mass.data();
-  const double* const inv_mass = p.inv_mass.data();
-  const double* const inv_inertia = p.inv_inertia.data();
+  const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(particles_);
   const double* const reference = Built ? neighbours_.reference_position.front().data() : nullptr;
   double potential = 0, probe = 0, moved2 = 0;
 #pragma omp simd reduction(+ : potential, probe) reduction(max : moved2)
@@ -591,21 +601,13 @@ void Simulation::gather_and_finish(bool kick) {
 
 template <Simulation::Damping Model, bool Kick>
 void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
-  auto& p = particles_;
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double alpha = config_.local_damping;
   const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
   const double quarter_dt2 = 0.25 * dt * dt;
   const double g2 = config_.gravity.squaredNorm();
-  // Plain components (x, y, z of ball i at 3 i .. 3 i + 2), so that the loop vectorises.
-  double* const force = p.force.front().data();
-  double* const torque = p.torque.front().data();
-  double* const velocity = p.velocity.front().data();
-  double* const omega = p.omega.front().data();
-  const double* const mass = p.mass.data();
-  const double* const inv_mass = p.inv_mass.data();
-  const double* const inv_inertia = p.inv_inertia.data();
+  const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(particles_);
   const std::uint32_t* const record = cross_record_offset_.data();
   const double* const dashpot_f = Model == Damping::viscous ? dashpot_force_.front().data() : nullptr;
   const double* const dashpot_t = Model == Damping::viscous ? dashpot_torque_.front().data() : nullptr;
@@ -661,7 +663,7 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
     kinetic_t += 0.5 * mass[i] * (v2 - quarter_dt2 * a2);
     kinetic_r += 0.5 / inv_inertia[i] * (w2 - quarter_dt2 * alpha2);
     // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
-    // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 below).
+    // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 in gather_and_finish_as).
     gravity_correction += mass[i] * (2.0 * ag - g2);
   }
   sums.kinetic_t = kinetic_t;
