@@ -59,6 +59,30 @@ TEST_CASE("two balls overlapping by 0.6 R are stopped at the first step, naming 
   CHECK(o.finite);
 }
 
+TEST_CASE("in a row of touching balls the guard names the pair with the largest overlap", "[stability]") {
+  // 200 balls on the x axis, each touching the next by 1 % of the radius, except ids 105 and 106,
+  // which overlap by 0.6 R. The pair loop's 16 regions then hold 12 or 13 rows each, so the deepest
+  // contact is a middle lane of its batch: naming it needs the right lane, not only the batch's
+  // largest value.
+  single_thread();
+  ParticleStore p;
+  double x = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    p.add(Vec3(x, 0.0, 0.0), Vec3::Zero(), kRadius, kDensity);
+    x += k == 105 ? 2.0 * kRadius - kOverlap : 1.99 * kRadius;
+  }
+  SimulationConfig c = config();
+  Simulation sim(c, p, {});
+  const Outcome o = run_bounded(sim, 1000);
+  STABILITY_INFO(o.describe());
+  REQUIRE(o.tripped);
+  CHECK(o.steps == 1);
+  const bool ids = (contains(o.guard, "particle 105 at") && contains(o.guard, "and particle 106 at")) ||
+                   (contains(o.guard, "particle 106 at") && contains(o.guard, "and particle 105 at"));
+  CHECK(ids);
+  CHECK(contains(o.guard, "exceeds guards.max_overlap_fraction = 0.5"));
+}
+
 TEST_CASE("a ball overlapping a wall by 0.6 R is stopped at the first step, naming the ball and the wall",
           "[stability]") {
   single_thread();
