@@ -1,5 +1,9 @@
-/// Google Benchmark micro-benchmarks: neighbour-list build and one full time step on the bed.
+/// Google Benchmark micro-benchmarks: neighbour-list build and one full time step on the bed, and the
+/// contact law alone on 64 bed-like contacts, as a vectorised batch (the pair loop's kernel) and one
+/// contact at a time (the wall loop's call).
 #include <benchmark/benchmark.h>
+
+#include <random>
 
 #include "bench/bed_scene.hpp"
 
@@ -27,6 +31,76 @@ void time_step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(sim.particles().size()));
 }
 BENCHMARK(time_step)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
+
+/// 64 contacts like the bed's: 7 mm balls at 6.99 mm, random normals, slow relative motion, a
+/// small shear history (some lanes sticking, some sliding); fixed seed.
+pressdem::PairBatch bed_like_batch() {
+  using namespace pressdem;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PairBatch b;
+  for (int k = 0; k < PairBatch::kSize; ++k) {
+    const Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Vec3 d = 0.00699 * n, v = 1e-3 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 wi = 0.1 * Vec3(u(rng), u(rng), u(rng)), wj = 0.1 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 shear = (k % 4 == 0 ? 1e-4 : 1e-7) * Vec3(u(rng), u(rng), u(rng));
+    b.row[k] = static_cast<std::uint32_t>(k);
+    b.entry[k] = static_cast<std::uint32_t>(k);
+    b.dx[k] = d.x(), b.dy[k] = d.y(), b.dz[k] = d.z();
+    b.ri[k] = b.rj[k] = 0.0035;
+    b.vx[k] = v.x(), b.vy[k] = v.y(), b.vz[k] = v.z();
+    b.wix[k] = wi.x(), b.wiy[k] = wi.y(), b.wiz[k] = wi.z();
+    b.wjx[k] = wj.x(), b.wjy[k] = wj.y(), b.wjz[k] = wj.z();
+    b.meff[k] = 4.5e-5;
+    b.sx[k] = shear.x(), b.sy[k] = shear.y(), b.sz[k] = shear.z();
+  }
+  b.count = PairBatch::kSize;
+  return b;
+}
+
+const pressdem::LinearContactLaw bed_law{2000.0, 2000.0, 0.1, 0.0, false};
+
+/// The batch kernel; the shear history is reset every iteration (3 x 64 copies included).
+void pair_batch_law(benchmark::State& state) {
+  using namespace pressdem;
+  const PairBatch start = bed_like_batch();
+  PairBatch b = start;
+  for (auto _ : state) {
+    b.sx = start.sx, b.sy = start.sy, b.sz = start.sz;
+    b.evaluate<false>(bed_law, 1e-5);
+    benchmark::DoNotOptimize(b.fx.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * PairBatch::kSize);
+}
+BENCHMARK(pair_batch_law);
+
+/// The same contacts through LinearContactLaw::evaluate one at a time (kinematics as the batch
+/// derives them), the form the wall loop calls.
+void scalar_contact_law(benchmark::State& state) {
+  using namespace pressdem;
+  const PairBatch b = bed_like_batch();
+  std::vector<ContactKinematics> contacts;
+  std::vector<Vec3> start;
+  for (int k = 0; k < b.count; ++k) {
+    const Vec3 d(b.dx[k], b.dy[k], b.dz[k]);
+    const double dist = d.norm(), overlap = b.ri[k] + b.rj[k] - dist;
+    const Vec3 n = d / dist;
+    const double ai = b.ri[k] - 0.5 * overlap, aj = b.rj[k] - 0.5 * overlap;
+    const Vec3 w = ai * Vec3(b.wix[k], b.wiy[k], b.wiz[k]) + aj * Vec3(b.wjx[k], b.wjy[k], b.wjz[k]);
+    contacts.push_back({n, overlap, Vec3(b.vx[k], b.vy[k], b.vz[k]) - w.cross(n), b.meff[k]});
+    start.emplace_back(b.sx[k], b.sy[k], b.sz[k]);
+  }
+  std::vector<Vec3> shear = start;
+  for (auto _ : state) {
+    shear = start;
+    Vec3 total = Vec3::Zero();
+    for (std::size_t k = 0; k < contacts.size(); ++k) total += bed_law.evaluate(contacts[k], shear[k], 1e-5).force;
+    benchmark::DoNotOptimize(total);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(contacts.size()));
+}
+BENCHMARK(scalar_contact_law);
 
 }  // namespace
 
