@@ -44,8 +44,6 @@ pressdem::PairBatch bed_like_batch() {
     const Vec3 d = 0.00699 * n, v = 1e-3 * Vec3(u(rng), u(rng), u(rng));
     const Vec3 wi = 0.1 * Vec3(u(rng), u(rng), u(rng)), wj = 0.1 * Vec3(u(rng), u(rng), u(rng));
     const Vec3 shear = (k % 4 == 0 ? 1e-4 : 1e-7) * Vec3(u(rng), u(rng), u(rng));
-    b.row[k] = static_cast<std::uint32_t>(k);
-    b.entry[k] = static_cast<std::uint32_t>(k);
     b.dx[k] = d.x(), b.dy[k] = d.y(), b.dz[k] = d.z();
     b.ri[k] = b.rj[k] = 0.0035;
     b.vx[k] = v.x(), b.vy[k] = v.y(), b.vz[k] = v.z();

@@ -755,7 +755,9 @@ std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
-         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) + held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) + held(block_loads_);
+         held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
+         held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
+         held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {
