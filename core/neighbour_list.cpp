@@ -86,7 +86,10 @@ void NeighbourList::build(const ParticleStore& particles) {
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
     const std::size_t begin = n * t / team, end = n * (t + 1) / team;
-    std::vector<std::uint32_t>& mine = thread_partners_[t];
+    // The thread's buffer is moved into a local vector for the search: the vectors of
+    // thread_partners_ lie side by side, and resizing them in place from several threads would make
+    // their cores pass the shared cache line back and forth (false sharing) at every x-run.
+    std::vector<std::uint32_t> mine = std::move(thread_partners_[t]);
     mine.clear();
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = mine.size();
@@ -106,6 +109,7 @@ void NeighbourList::build(const ParticleStore& particles) {
     std::copy(mine.begin(), mine.end(), partner.begin() + first);
     std::fill(shear.begin() + first, shear.begin() + last, Vec3::Zero());
     std::fill(touching.begin() + first, touching.begin() + last, std::uint8_t{1});
+    thread_partners_[t] = std::move(mine);  // its capacity serves the next build
   }
 
   reverse_offset.assign(n + 1, 0);

@@ -12,7 +12,9 @@
 
 namespace pressdem {
 
-struct PairBatch {
+/// One per thread, side by side: whole cache lines each (alignas), so that one thread's lane count
+/// and another's sums never share a line.
+struct alignas(64) PairBatch {
   static constexpr int kSize = 64;
   using Lanes = std::array<double, kSize>;
 
