@@ -1,9 +1,11 @@
 /// Google Benchmark micro-benchmarks: neighbour-list build and one full time step on the bed, and the
 /// contact law alone on 64 bed-like contacts, as a vectorised batch (the pair loop's kernel) and one
-/// contact at a time (the wall loop's call).
+/// contact at a time (the wall loop's call); and the machine's own gain from a second thread, on a
+/// streaming loop and on the batch kernel, to read the engine's 1-to-2-thread speed-up against.
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <vector>
 
 #include "bench/bed_scene.hpp"
 
@@ -72,6 +74,26 @@ void pair_batch_law(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * PairBatch::kSize);
 }
 BENCHMARK(pair_batch_law);
+/// The same kernel on every thread at once, each on its own batch (L1-resident): the compute ceiling
+/// of the speed-up from 1 to 2 threads. Items per second are summed over the threads.
+BENCHMARK(pair_batch_law)->Threads(1)->Threads(2)->UseRealTime();
+
+/// Streaming triad a = b + 0.5 c + 1e-9 a over three arrays of range(0) MiB in all, split evenly
+/// between the threads (each streams its own share): 32 bytes per element, three read and one
+/// written. 6 MiB is about the 20x20x50 bed's per-step data, 300 MiB the 1e6 bed's. Bytes per
+/// second are summed over the threads: the bandwidth ceiling of the speed-up from 1 to 2 threads.
+void stream_triad(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0)) * 1024 * 1024 / (3 * sizeof(double)) /
+                        static_cast<std::size_t>(state.threads());
+  std::vector<double> a(n, 1.0), b(n, 2.0), c(n, 3.0);
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 0.5 * c[i] + 1e-9 * a[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(n * 4 * sizeof(double)));
+}
+BENCHMARK(stream_triad)->Arg(6)->Arg(300)->Threads(1)->Threads(2)->UseRealTime();
 
 /// The same contacts through LinearContactLaw::evaluate one at a time (kinematics as the batch
 /// derives them), the form the wall loop calls.
