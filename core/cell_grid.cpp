@@ -36,8 +36,8 @@ void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
   cell_particles.resize(n);
-  std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) cell_particles[fill[particle_cell[i]]++] = static_cast<std::uint32_t>(i);
+  fill_.assign(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) cell_particles[fill_[particle_cell[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::uint32_t CellGrid::cell_of(const Vec3& x) const noexcept {

@@ -53,15 +53,16 @@ void append_partners(const CellGrid& g, const std::vector<Vec3>& cell_x, const s
 void NeighbourList::build(const ParticleStore& particles) {
   const std::size_t n = particles.size();
   // Remember the old pairs by id before the indices change meaning.
-  std::vector<std::uint32_t> old_row_id, old_partner_id;
-  std::vector<Vec3> old_shear;
+  old_row_id_.clear();
+  old_partner_id_.clear();
+  old_shear_.clear();
   if (!partner.empty() && !reference_position.empty()) {
     for (std::size_t i = 0; i + 1 < row_offset.size(); ++i)
       for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e)
         if (shear[e].squaredNorm() > 0.0) {
-          old_row_id.push_back(previous_id_[i]);
-          old_partner_id.push_back(previous_id_[partner[e]]);
-          old_shear.push_back(shear[e]);
+          old_row_id_.push_back(previous_id_[i]);
+          old_partner_id_.push_back(previous_id_[partner[e]]);
+          old_shear_.push_back(shear[e]);
         }
   }
 
@@ -116,11 +117,11 @@ void NeighbourList::build(const ParticleStore& particles) {
   for (std::uint32_t j : partner) ++reverse_offset[j + 1];
   for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
   reverse_slot.resize(partner.size());
-  std::vector<std::uint32_t> fill(reverse_offset.begin(), reverse_offset.end() - 1);
+  fill_.assign(reverse_offset.begin(), reverse_offset.end() - 1);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) reverse_slot[e] = fill[partner[e]]++;
+    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) reverse_slot[e] = fill_[partner[e]]++;
 
-  carry_history(particles, old_row_id, old_partner_id, old_shear);
+  carry_history(particles);
   reference_position.resize(n);
   previous_id_.resize(n);
 #pragma omp parallel for schedule(static)
@@ -131,26 +132,25 @@ void NeighbourList::build(const ParticleStore& particles) {
   ++rebuilds_;
 }
 
-void NeighbourList::carry_history(const ParticleStore& particles, const std::vector<std::uint32_t>& old_row_id,
-                                  const std::vector<std::uint32_t>& old_partner_id,
-                                  const std::vector<Vec3>& old_shear) {
-  if (old_shear.empty()) return;
+void NeighbourList::carry_history(const ParticleStore& particles) {
+  if (old_shear_.empty()) return;
   // Old pairs grouped by their lower id; the shear is stored as seen from the lower id.
   const std::size_t ids = particles.size();
-  std::vector<std::uint32_t> start(ids + 1, 0);
-  for (std::size_t k = 0; k < old_shear.size(); ++k)
-    if (std::min(old_row_id[k], old_partner_id[k]) < ids) ++start[std::min(old_row_id[k], old_partner_id[k]) + 1];
+  std::vector<std::uint32_t>& start = carried_start_;
+  start.assign(ids + 1, 0);
+  for (std::size_t k = 0; k < old_shear_.size(); ++k)
+    if (std::min(old_row_id_[k], old_partner_id_[k]) < ids) ++start[std::min(old_row_id_[k], old_partner_id_[k]) + 1];
   for (std::size_t a = 0; a < ids; ++a) start[a + 1] += start[a];
-  std::vector<std::uint32_t> high(start.back());
-  std::vector<Vec3> shear_low(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < old_shear.size(); ++k) {
-    const std::uint32_t a = old_row_id[k], b = old_partner_id[k];
+  carried_high_.resize(start.back());
+  carried_shear_.resize(start.back());
+  fill_.assign(start.begin(), start.end() - 1);
+  for (std::size_t k = 0; k < old_shear_.size(); ++k) {
+    const std::uint32_t a = old_row_id_[k], b = old_partner_id_[k];
     const std::uint32_t lo = std::min(a, b);
     if (lo >= ids) continue;
-    const std::uint32_t slot = fill[lo]++;
-    high[slot] = std::max(a, b);
-    shear_low[slot] = a < b ? old_shear[k] : Vec3(-old_shear[k]);
+    const std::uint32_t slot = fill_[lo]++;
+    carried_high_[slot] = std::max(a, b);
+    carried_shear_[slot] = a < b ? old_shear_[k] : Vec3(-old_shear_[k]);
   }
   const std::size_t n = particles.size();
 #pragma omp parallel for schedule(dynamic, 256)
@@ -160,8 +160,8 @@ void NeighbourList::carry_history(const ParticleStore& particles, const std::vec
       const std::uint32_t b = particles.id[partner[e]];
       const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
       for (std::uint32_t s = start[lo]; s < start[lo + 1]; ++s)
-        if (high[s] == hi) {
-          shear[e] = a == lo ? shear_low[s] : Vec3(-shear_low[s]);
+        if (carried_high_[s] == hi) {
+          shear[e] = a == lo ? carried_shear_[s] : Vec3(-carried_shear_[s]);
           break;
         }
     }
@@ -181,6 +181,8 @@ std::size_t NeighbourList::memory_bytes() const noexcept {
   return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
          held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
          held(grid_.particle_cell) + held(cell_position_) + held(cell_radius_) + held(thread_partners_) +
+         held(old_row_id_) + held(old_partner_id_) + held(old_shear_) + held(fill_) + held(carried_start_) +
+         held(carried_high_) + held(carried_shear_) +
          std::accumulate(thread_partners_.begin(), thread_partners_.end(), std::size_t{0},
                          [&](std::size_t sum, const auto& v) { return sum + held(v); });
 }

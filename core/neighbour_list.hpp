@@ -54,8 +54,8 @@ class NeighbourList {
   std::vector<Vec3> reference_position;
 
  private:
-  void carry_history(const ParticleStore& particles, const std::vector<std::uint32_t>& old_row_id,
-                     const std::vector<std::uint32_t>& old_partner_id, const std::vector<Vec3>& old_shear);
+  /// Gives the new entries the shear of the same pairs (by ids) in old_row_id_ / old_partner_id_ / old_shear_.
+  void carry_history(const ParticleStore& particles);
   double skin_;
   std::size_t rebuilds_ = 0;
   CellGrid grid_;
@@ -63,6 +63,13 @@ class NeighbourList {
   std::vector<Vec3> cell_position_;         ///< scratch of build(): positions in cell order (m)
   std::vector<double> cell_radius_;         ///< scratch of build(): radii in cell order (m)
   std::vector<std::vector<std::uint32_t>> thread_partners_;  ///< scratch of build(): rows found per thread
+  // More scratch of build(), kept so that a rebuild allocates nothing once the sizes are reached.
+  std::vector<std::uint32_t> old_row_id_, old_partner_id_;  ///< ids of the old pairs with a shear history
+  std::vector<Vec3> old_shear_;                             ///< their shear (m)
+  std::vector<std::uint32_t> fill_;                         ///< cursors of the counting sorts
+  std::vector<std::uint32_t> carried_start_;                ///< old pairs grouped by lower id: group offsets
+  std::vector<std::uint32_t> carried_high_;                 ///< their higher id
+  std::vector<Vec3> carried_shear_;                         ///< their shear seen from the lower id (m)
 };
 
 }  // namespace pressdem

@@ -1,6 +1,7 @@
 #include "physics/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -277,11 +278,12 @@ void Simulation::update_wall_candidates(double ball_moved) {
   // walls' largest displacement since this build, NeighbourList::needs_rebuild), so a ball's distance
   // to a wall changes by less than skin/2: a wall further than radius + skin/2 cannot touch it.
   const double reach = 0.5 * neighbours_.skin();
-  std::vector<FrozenPose> poses;
-  for (const Wall& w : walls_) poses.push_back(w.motion.frozen());
+  poses_.clear();
+  for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
   // How far each wall's surface moved since the previous build (m); signed distances change by at
-  // most the ball's plus the surface's displacement.
-  std::vector<double> wall_moved(nw, INFINITY);
+  // most the ball's plus the surface's displacement. At most 32 walls (the constructor checks).
+  std::array<double, 32> wall_moved;
+  wall_moved.fill(INFINITY);
   const bool bounds = std::isfinite(ball_moved) && wall_pose_at_build_.size() == nw && wall_clearance_.size() == n * nw;
   if (bounds)
     for (std::size_t w = 0; w < nw; ++w)
@@ -297,7 +299,7 @@ void Simulation::update_wall_candidates(double ball_moved) {
       const double bound = static_cast<double>(clearance) - ball_moved - wall_moved[w];
       double gap = bound;
       if (!(bound > far)) {
-        const double distance = walls_[w].signed_distance(poses[w], particles_.position[i]);
+        const double distance = walls_[w].signed_distance(poses_[w], particles_.position[i]);
         if (distance < particles_.radius[i] + reach) mask |= 1u << w;
         gap = distance - particles_.radius[i];
       }

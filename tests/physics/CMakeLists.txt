@@ -69,3 +69,9 @@ pressdem_add_test(physics_press_scene
 add_test(NAME physics_press_scene_revolution COMMAND physics_press_scene "[.validation]"
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(physics_press_scene_revolution PROPERTIES LABELS validation)
+
+pressdem_add_test(physics_step_allocation
+  SOURCES test_step_allocation.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+set_tests_properties(physics_step_allocation PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
