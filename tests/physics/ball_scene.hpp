@@ -50,6 +50,19 @@ inline Wall floor_plane() {
   return w;
 }
 
+/// Six planes bounding the box [0, lx] x [0, ly] x [0, lz] (m), free sides inward.
+inline std::vector<Wall> box_walls(double lx, double ly, double lz) {
+  auto plane = [](const char* name, const Vec3& point, const Vec3& normal) {
+    Wall w;
+    w.name = name;
+    w.shape = Plane{point, normal};
+    return w;
+  };
+  return {plane("x_low", Vec3::Zero(), Vec3::UnitX()), plane("x_high", Vec3(lx, 0, 0), -Vec3::UnitX()),
+          plane("y_low", Vec3::Zero(), Vec3::UnitY()), plane("y_high", Vec3(0, ly, 0), -Vec3::UnitY()),
+          plane("floor", Vec3::Zero(), Vec3::UnitZ()), plane("lid", Vec3(0, 0, lz), -Vec3::UnitZ())};
+}
+
 /// Largest |ledger residual| / reference energy seen over a run.
 struct LedgerWatch {
   double reference = 0.0;  ///< J

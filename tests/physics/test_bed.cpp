@@ -15,13 +15,6 @@ using namespace pressdem::test;
 
 namespace {
 
-Wall plane(const char* name, const Vec3& point, const Vec3& normal) {
-  Wall w;
-  w.name = name;
-  w.shape = Plane{point, normal};
-  return w;
-}
-
 /// 10 x 10 x 10 simple-cubic lattice at spacing 6.99 mm (1e-5 m initial overlaps) in a 70 mm box of
 /// six plane walls, gravity on, local damping 0.14, friction 0.1, dt = 1e-5 s: configs/bed.yaml at a
 /// twentieth of its size.
@@ -41,13 +34,7 @@ Simulation bed(int resort_every_steps) {
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix)
         p.add(Vec3(0.003495, 0.003495, 0.003495) + spacing * Vec3(ix, iy, iz), Vec3::Zero(), kRadius, kDensity);
-  std::vector<Wall> walls{plane("x_low", Vec3::Zero(), Vec3::UnitX()),
-                          plane("x_high", Vec3(box, 0, 0), -Vec3::UnitX()),
-                          plane("y_low", Vec3::Zero(), Vec3::UnitY()),
-                          plane("y_high", Vec3(0, box, 0), -Vec3::UnitY()),
-                          plane("floor", Vec3::Zero(), Vec3::UnitZ()),
-                          plane("lid", Vec3(0, 0, 0.2), -Vec3::UnitZ())};
-  return Simulation(config, p, walls);
+  return Simulation(config, p, box_walls(box, box, 0.2));
 }
 
 std::vector<Vec3> positions_by_id(const Simulation& s) {

@@ -39,14 +39,7 @@ using namespace pressdem::test;
 
 namespace {
 
-Wall plane(const char* name, const Vec3& point, const Vec3& normal) {
-  Wall w;
-  w.name = name;
-  w.shape = Plane{point, normal};
-  return w;
-}
-
-/// 8 x 8 x 8 reference balls at 1.3 diameters, random speeds up to 0.5 m/s, in a 91 mm box of six
+/// 8 x 8 x 8 reference balls at 1.3 diameters, random speeds up to 0.5 m/s, in a 72.8 mm box of six
 /// planes, no gravity, no damping (a steady state: the list's sizes stop growing); skin 0.2 mm,
 /// so the list is rebuilt every few steps.
 Simulation gas() {
@@ -63,13 +56,7 @@ Simulation gas() {
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix)
         p.add(spacing * Vec3(ix + 0.5, iy + 0.5, iz + 0.5), Vec3(u(rng), u(rng), u(rng)), kRadius, kDensity);
-  std::vector<Wall> walls{plane("x_low", Vec3::Zero(), Vec3::UnitX()),
-                          plane("x_high", Vec3(box, 0, 0), -Vec3::UnitX()),
-                          plane("y_low", Vec3::Zero(), Vec3::UnitY()),
-                          plane("y_high", Vec3(0, box, 0), -Vec3::UnitY()),
-                          plane("floor", Vec3::Zero(), Vec3::UnitZ()),
-                          plane("lid", Vec3(0, 0, box), -Vec3::UnitZ())};
-  return Simulation(config, p, walls);
+  return Simulation(config, p, box_walls(box, box, box));
 }
 
 }  // namespace
