@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bench/bed_scene.hpp"
+#include "bench/thread_counts.hpp"
 
 namespace {
 /// Resident set size of this process (bytes), from /proc/self/statm.
@@ -31,10 +32,7 @@ int main(int argc, char** argv) {
             nz = argc > 3 ? std::atoi(argv[3]) : 50;
   const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
   const int steps = argc > 5 ? std::atoi(argv[5]) : 2000;
-  std::vector<int> thread_counts;
-  for (const char* c = argc > 6 ? argv[6] : "1,2"; *c; ++c)
-    if (*c >= '1' && *c <= '9') thread_counts.push_back(std::atoi(c));
-  for (int threads : thread_counts) {
+  for (int threads : bench::thread_counts(argc > 6 ? argv[6] : "1,2")) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
     PhaseTimes split;  // summed over the timed steps of all runs

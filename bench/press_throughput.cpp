@@ -1,8 +1,8 @@
 /// Whole-scene throughput of a press scene in the flowing state:
-///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats]
+///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads]
 /// Builds the scene, turns the worm for `warmup_steps` (default 2000) so the fill flows, then for
-/// 1 and 2 threads times `timed_steps` (default 1000) from that same state `repeats` times
-/// (default 5). One JSON line per run, then median/min/max particle-steps per second and the cost
+/// each thread count of `threads` (comma-separated single digits, default 1,2) times `timed_steps`
+/// (default 1000) from that same state `repeats` times (default 5). One JSON line per run, then median/min/max particle-steps per second and the cost
 /// per particle-step split into phases (ns), measurements included when the scene asks for them.
 #include <omp.h>
 
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/thread_counts.hpp"
 #include "io/scene.hpp"
 #include "physics/helicoid_sectors.hpp"
 #include "physics/press_measurements.hpp"
@@ -48,7 +49,7 @@ struct Rig {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats]\n");
+    std::fprintf(stderr, "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads]\n");
     return 2;
   }
   const Scene scene = read_scene(argv[1]);
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   std::printf("scene %s: %zu balls, dt %.3g s, %d warm-up steps, %d timed steps\n", scene.name.c_str(), n,
               scene.config.dt, warmup, steps);
 
-  for (int threads : {1, 2}) {
+  for (int threads : bench::thread_counts(argc > 5 ? argv[5] : "1,2")) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
     PhaseTimes split;
