@@ -168,12 +168,11 @@ void NeighbourList::carry_history(const ParticleStore& particles) {
   }
 }
 
-std::vector<std::uint32_t> NeighbourList::cell_order(const ParticleStore& particles) const {
+const std::vector<std::uint32_t>& NeighbourList::cell_order(const ParticleStore& particles) {
   double max_radius = 0.0;
   for (double r : particles.radius) max_radius = std::max(max_radius, r);
-  CellGrid grid;
-  grid.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
-  return grid.cell_particles;
+  grid_.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
+  return grid_.cell_particles;
 }
 
 std::size_t NeighbourList::memory_bytes() const noexcept {

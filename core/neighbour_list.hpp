@@ -30,8 +30,9 @@ class NeighbourList {
   /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
   void build(const ParticleStore& particles);
 
-  /// Storage order that sorts the particles by cell (for ParticleStore::permute).
-  std::vector<std::uint32_t> cell_order(const ParticleStore& particles) const;
+  /// Storage order that sorts the particles by cell (for ParticleStore::permute), in the list's own
+  /// cell grid: valid until the next build() or cell_order().
+  const std::vector<std::uint32_t>& cell_order(const ParticleStore& particles);
 
   std::size_t pair_count() const noexcept { return partner.size(); }
   std::size_t rebuild_count() const noexcept { return rebuilds_; }

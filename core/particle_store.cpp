@@ -1,5 +1,6 @@
 #include "core/particle_store.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 namespace pressdem {
@@ -23,38 +24,46 @@ std::uint32_t ParticleStore::add(const Vec3& x, const Vec3& v, double r, double 
 }
 
 namespace {
+/// Reorders `field` in place so that slot k holds old slot order[k], one permutation cycle at a time:
+/// no copy of the field (the re-sort runs inside the step loop, which allocates nothing).
+/// seen[k] == pass marks the slots already placed in this pass.
 template <class T>
-void apply_order(std::vector<T>& field, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
-  scratch.resize(field.size());
-  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = field[order[k]];
-  field.swap(scratch);
+void apply_order(std::vector<T>& field, const std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& seen,
+                 std::uint32_t pass) {
+  for (std::size_t start = 0; start < order.size(); ++start) {
+    if (seen[start] == pass) continue;
+    T first = field[start];
+    std::size_t k = start;
+    for (;;) {
+      seen[k] = pass;
+      const std::size_t from = order[k];
+      if (from == start) {
+        field[k] = first;
+        break;
+      }
+      field[k] = field[from];
+      k = from;
+    }
+  }
 }
 }  // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
-  {
-    std::vector<Vec3> s;
-    apply_order(position, order, s);
-    apply_order(velocity, order, s);
-    apply_order(omega, order, s);
-    apply_order(force, order, s);
-    apply_order(torque, order, s);
-  }
-  {
-    std::vector<double> s;
-    apply_order(radius, order, s);
-    apply_order(mass, order, s);
-    apply_order(inv_mass, order, s);
-    apply_order(inv_inertia, order, s);
-  }
-  {
-    std::vector<std::uint32_t> s;
-    apply_order(id, order, s);
-  }
-  {
-    std::vector<WallHistory> s;
-    apply_order(wall_history, order, s);
-  }
+  // index_of_id serves as the marks of the cycles, then is rebuilt from the moved ids.
+  std::vector<std::uint32_t>& seen = index_of_id;
+  std::fill(seen.begin(), seen.end(), 0u);
+  std::uint32_t pass = 0;
+  apply_order(position, order, seen, ++pass);
+  apply_order(velocity, order, seen, ++pass);
+  apply_order(omega, order, seen, ++pass);
+  apply_order(force, order, seen, ++pass);
+  apply_order(torque, order, seen, ++pass);
+  apply_order(radius, order, seen, ++pass);
+  apply_order(mass, order, seen, ++pass);
+  apply_order(inv_mass, order, seen, ++pass);
+  apply_order(inv_inertia, order, seen, ++pass);
+  apply_order(id, order, seen, ++pass);
+  apply_order(wall_history, order, seen, ++pass);
   for (std::size_t k = 0; k < id.size(); ++k) index_of_id[id[k]] = static_cast<std::uint32_t>(k);
 }
 

@@ -1,8 +1,8 @@
 /// The step loop allocates no memory once its buffers have reached their sizes (issue 6: "no
-/// allocation in the step loop"), list rebuilds included; only the periodic re-sort of the particle
-/// store does. Every operator new of this executable is counted; a gas of balls bouncing in a box
-/// with a small skin rebuilds its list every few steps. Without the list build's kept scratch
-/// buffers the 1000 counted steps allocated 1857 times.
+/// allocation in the step loop"), list rebuilds and re-sorts by cell included. Every operator new of
+/// this executable is counted; a gas of balls bouncing in a box with a small skin rebuilds its list
+/// every few steps and is re-sorted every 100. Before the list build kept its scratch buffers and
+/// the re-sort permuted in place, the 1000 counted steps allocated 1857 times (without re-sorts).
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -41,12 +41,12 @@ namespace {
 
 /// 8 x 8 x 8 reference balls at 1.3 diameters, random speeds up to 0.5 m/s, in a 72.8 mm box of six
 /// planes, no gravity, no damping (a steady state: the list's sizes stop growing); skin 0.2 mm,
-/// so the list is rebuilt every few steps.
+/// so the list is rebuilt every few steps; re-sorted by cell every 100 steps.
 Simulation gas() {
   SimulationConfig config = base_config(0.3);
   config.dt = 2e-5;
   config.skin = 0.0002;
-  config.resort_every_steps = 0;  // the re-sort copies the particle store (docs/performance.md)
+  config.resort_every_steps = 100;
   const int n = 8;
   const double spacing = 1.3 * 2 * kRadius, box = spacing * n;
   std::mt19937_64 rng(3);
@@ -61,7 +61,7 @@ Simulation gas() {
 
 }  // namespace
 
-TEST_CASE("the step loop allocates nothing once warm, list rebuilds included", "[physics][speed]") {
+TEST_CASE("the step loop allocates nothing once warm, list rebuilds and re-sorts included", "[physics][speed]") {
   omp_set_num_threads(2);
   Simulation sim = gas();
   sim.initialise();
