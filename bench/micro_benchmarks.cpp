@@ -73,9 +73,8 @@ void pair_batch_law(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * PairBatch::kSize);
 }
-BENCHMARK(pair_batch_law);
-/// The same kernel on every thread at once, each on its own batch (L1-resident): the compute ceiling
-/// of the speed-up from 1 to 2 threads. Items per second are summed over the threads.
+/// On 1 thread, and on 2 at once, each on its own batch (L1-resident): the compute ceiling of the
+/// speed-up from 1 to 2 threads. Items per second are summed over the threads.
 BENCHMARK(pair_batch_law)->Threads(1)->Threads(2)->UseRealTime();
 
 /// Streaming triad a = b + 0.5 c + 1e-9 a over three arrays of range(0) MiB in all, split evenly

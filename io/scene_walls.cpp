@@ -2,6 +2,7 @@
 #include <numbers>
 
 #include "io/scene_sections.hpp"
+#include "physics/simulation.hpp"
 
 namespace pressdem {
 
@@ -117,8 +118,9 @@ void read_walls(YamlMap& top, Scene& scene) {
     w.finish();
     scene.walls.push_back(std::move(wall));
   }
-  if (scene.walls.size() > 32)
-    YamlMap::fail_at(top.file(), list, "walls", std::to_string(scene.walls.size()) + " walls", "at most 32 walls");
+  if (scene.walls.size() > kMaxWalls)
+    YamlMap::fail_at(top.file(), list, "walls", std::to_string(scene.walls.size()) + " walls",
+                     "at most " + std::to_string(kMaxWalls) + " walls");
 }
 
 }  // namespace pressdem

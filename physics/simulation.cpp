@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include <omp.h>
 
@@ -78,7 +79,8 @@ double scene_critical_dt(const SimulationConfig& config, const ParticleStore& pa
 
 Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::vector<Wall> walls)
     : config_(std::move(config)), particles_(std::move(particles)), walls_(std::move(walls)) {
-  if (walls_.size() > 32) throw std::invalid_argument("at most 32 walls are supported");
+  if (walls_.size() > kMaxWalls)
+    throw std::invalid_argument("at most " + std::to_string(kMaxWalls) + " walls are supported");
   min_radius_ = std::numeric_limits<double>::infinity();
   for (double r : particles_.radius) min_radius_ = std::min(min_radius_, r);
   if (!std::isfinite(min_radius_)) min_radius_ = 0.0;
@@ -270,6 +272,11 @@ void Simulation::index_cross_region_records() {
   }
 }
 
+void Simulation::freeze_wall_poses() {
+  poses_.clear();
+  for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
+}
+
 void Simulation::update_wall_candidates(double ball_moved) {
   const std::size_t n = particles_.size();
   const std::size_t nw = walls_.size();
@@ -278,11 +285,10 @@ void Simulation::update_wall_candidates(double ball_moved) {
   // walls' largest displacement since this build, NeighbourList::needs_rebuild), so a ball's distance
   // to a wall changes by less than skin/2: a wall further than radius + skin/2 cannot touch it.
   const double reach = 0.5 * neighbours_.skin();
-  poses_.clear();
-  for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
+  freeze_wall_poses();
   // How far each wall's surface moved since the previous build (m); signed distances change by at
-  // most the ball's plus the surface's displacement. At most 32 walls (the constructor checks).
-  std::array<double, 32> wall_moved;
+  // most the ball's plus the surface's displacement.
+  std::array<double, kMaxWalls> wall_moved;
   wall_moved.fill(INFINITY);
   const bool bounds = std::isfinite(ball_moved) && wall_pose_at_build_.size() == nw && wall_clearance_.size() == n * nw;
   if (bounds)
@@ -335,8 +341,7 @@ void Simulation::compute_wall_contacts() {
   const bool viscous = !dashpot_force_.empty();
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
   if (observer) observer->begin_step(static_cast<int>(std::max(blocks, kPairRegions)));
-  poses_.clear();
-  for (const Wall& w : walls_) poses_.push_back(w.motion.frozen());
+  freeze_wall_poses();
 
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {

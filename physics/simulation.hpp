@@ -25,6 +25,9 @@
 
 namespace pressdem {
 
+/// Most walls a simulation takes: the wall candidates of a ball are one bit per wall in a std::uint32_t.
+inline constexpr std::size_t kMaxWalls = 32;
+
 /// Load the particles put on one wall in the current step.
 struct WallLoad {
   Vec3 force = Vec3::Zero();    ///< total force on the wall (N)
@@ -152,6 +155,8 @@ class Simulation {
   /// particles were re-ordered or no previous build exists.
   void after_list_build(double ball_moved = INFINITY);
   void update_wall_candidates(double ball_moved);
+  /// Fills poses_ with the walls' current poses.
+  void freeze_wall_poses();
   void index_cross_region_records();
   void compute_wall_contacts();
   void compute_pair_contacts();
