@@ -29,15 +29,18 @@ void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
   const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
 
   particle_cell.resize(n);
+  // Capacity for the most cells any build may take, so that later builds allocate nothing.
+  cell_start.reserve(static_cast<std::size_t>(max_cells) + 1);
   cell_start.assign(cells + 1, 0);
+  // Counting sort in place: counts, running ends, then each cell filled from its end by a pass over
+  // the particles in descending order (so ascending within the cell), leaving each entry at its start.
   for (std::size_t i = 0; i < n; ++i) {
     particle_cell[i] = cell_of(position[i]);
-    ++cell_start[particle_cell[i] + 1];
+    ++cell_start[particle_cell[i]];
   }
-  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  for (std::size_t c = 1; c <= cells; ++c) cell_start[c] += cell_start[c - 1];
   cell_particles.resize(n);
-  fill_.assign(cell_start.begin(), cell_start.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) cell_particles[fill_[particle_cell[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = n; i-- > 0;) cell_particles[--cell_start[particle_cell[i]]] = static_cast<std::uint32_t>(i);
 }
 
 std::uint32_t CellGrid::cell_of(const Vec3& x) const noexcept {

@@ -21,9 +21,6 @@ class CellGrid {
   int nx = 1, ny = 1, nz = 1;
   Vec3 lower = Vec3::Zero();
   double cell_size = 1.0;
-
- private:
-  std::vector<std::uint32_t> fill_;  ///< scratch of build(): counting-sort cursors, kept between builds
 };
 
 }  // namespace pressdem

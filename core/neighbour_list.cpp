@@ -103,11 +103,14 @@ void NeighbourList::build(const ParticleStore& particles) {
     {
       for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
       partner.resize(row_offset[n]);
+      row.resize(row_offset[n]);
       shear.resize(row_offset[n]);
       touching.resize(row_offset[n]);
     }
     const std::ptrdiff_t first = row_offset[begin], last = row_offset[end];
     std::copy(mine.begin(), mine.end(), partner.begin() + first);
+    for (std::size_t i = begin; i < end; ++i)
+      std::fill(row.begin() + row_offset[i], row.begin() + row_offset[i + 1], static_cast<std::uint32_t>(i));
     std::fill(shear.begin() + first, shear.begin() + last, Vec3::Zero());
     std::fill(touching.begin() + first, touching.begin() + last, std::uint8_t{1});
     thread_partners_[t] = std::move(mine);  // its capacity serves the next build
@@ -171,13 +174,18 @@ void NeighbourList::carry_history(const ParticleStore& particles) {
 const std::vector<std::uint32_t>& NeighbourList::cell_order(const ParticleStore& particles) {
   double max_radius = 0.0;
   for (double r : particles.radius) max_radius = std::max(max_radius, r);
-  grid_.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
+  // Cells of one radius hold at most one ball (two centres closer than the cell's diagonal, sqrt(3)
+  // radii, would overlap by more than 13 %) unless the grid's cap on the cell count enlarges them, so
+  // the order is a raster of the positions and a lattice keeps its own row order (whereas cells of the
+  // list's size, 2 radii + skin, take two lattice rows now and then, and the rows then interleave).
+  // The list build rebuilds the grid with its own cell size.
+  grid_.build(particles.position, std::max(max_radius, 1e-9));
   return grid_.cell_particles;
 }
 
 std::size_t NeighbourList::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return held(row_offset) + held(partner) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
+  return held(row_offset) + held(partner) + held(row) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
          held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
          held(grid_.particle_cell) + held(cell_position_) + held(cell_radius_) + held(thread_partners_) +
          held(old_row_id_) + held(old_partner_id_) + held(old_shear_) + held(fill_) + held(carried_start_) +

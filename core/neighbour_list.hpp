@@ -30,8 +30,9 @@ class NeighbourList {
   /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
   void build(const ParticleStore& particles);
 
-  /// Storage order that sorts the particles by cell (for ParticleStore::permute), in the list's own
-  /// cell grid: valid until the next build() or cell_order().
+  /// Storage order that sorts the particles by cell (for ParticleStore::permute): z-major raster of
+  /// cells of the largest radius, in the list's own grid object, so valid until the next build() or
+  /// cell_order().
   const std::vector<std::uint32_t>& cell_order(const ParticleStore& particles);
 
   std::size_t pair_count() const noexcept { return partner.size(); }
@@ -42,6 +43,8 @@ class NeighbourList {
   /// Row i holds partners j > i: entries row_offset[i] .. row_offset[i+1].
   std::vector<std::uint32_t> row_offset{0};
   std::vector<std::uint32_t> partner;
+  /// Row particle i of each entry (for loops over the entries that do not walk row by row).
+  std::vector<std::uint32_t> row;
   /// Tangential spring displacement of the row particle relative to the partner (m), per entry.
   std::vector<Vec3> shear;
   /// Reverse lists: the entries in which particle j is the partner own the slots

@@ -95,6 +95,8 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
 }
 
 void Simulation::initialise() {
+  // Start in cell order (as after every re-sort), not in the order the scene listed the balls.
+  if (config_.resort_every_steps > 0) particles_.permute(neighbours_.cell_order(particles_));
   neighbours_.build(particles_);
   after_list_build();
   kick_drift_and_measure<false>();
@@ -266,6 +268,7 @@ void Simulation::index_cross_region_records() {
       }
   }
   pair_terms_.resize(offset[n]);
+  pair_candidates_.resize(nl.pair_count());
   if (config_.particle_contact.viscous_ratio > 0.0) {
     pair_dashpot_force_.resize(offset[n]);
     pair_dashpot_torque_.resize(offset[n]);
@@ -469,6 +472,7 @@ void Simulation::compute_pair_contacts_as() {
 
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     pair_batches_.resize(omp_get_max_threads());
+  if (region_touching_.size() != kPairRegions) region_touching_.assign(kPairRegions, 0);
 
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
@@ -534,61 +538,85 @@ void Simulation::compute_pair_contacts_as() {
       }
       batch.count = 0;
     };
-    for (std::size_t i = region_begin(r, n); i < region_end; ++i) {
-      const Vec3 xi = p.position[i];
-      const Vec3 vi = p.velocity[i];
-      const Vec3 wi = p.omega[i];
-      const double ri = p.radius[i];
-      for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
-        const std::uint32_t j = nl.partner[e];
-        const Vec3 d = xi - p.position[j];
-        const double rj = p.radius[j];
-        const double reach = ri + rj;
-        const double dist2 = d.squaredNorm();
-        if (dist2 >= reach * reach) {
-          // Apart: history and record are cleared once, when the contact ends (or after a rebuild).
-          if (nl.touching[e]) {
-            nl.touching[e] = 0;
-            nl.shear[e].setZero();
-            if (const std::uint32_t record = entry_record_[e]; record != kNoRecord) {
-              pair_terms_[record] = PairTerm{};
-              if constexpr (Viscous) {
-                pair_dashpot_force_[record].setZero();
-                pair_dashpot_torque_[record].setZero();
-              }
+    // One list entry of row i: cleared when apart (once, when the contact ends or after a rebuild),
+    // else queued in the batch.
+    auto visit = [&](std::uint32_t i, const Vec3& xi, const Vec3& vi, const Vec3& wi, double ri, std::uint32_t e) {
+      const std::uint32_t j = nl.partner[e];
+      const Vec3 d = xi - p.position[j];
+      const double rj = p.radius[j];
+      const double reach = ri + rj;
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= reach * reach) {
+        if (nl.touching[e]) {
+          nl.touching[e] = 0;
+          nl.shear[e].setZero();
+          if (const std::uint32_t record = entry_record_[e]; record != kNoRecord) {
+            pair_terms_[record] = PairTerm{};
+            if constexpr (Viscous) {
+              pair_dashpot_force_[record].setZero();
+              pair_dashpot_torque_[record].setZero();
             }
           }
-          continue;
         }
-        const int k = batch.count++;
-        batch.row[k] = static_cast<std::uint32_t>(i);
-        batch.entry[k] = e;
-        batch.dx[k] = d.x();
-        batch.dy[k] = d.y();
-        batch.dz[k] = d.z();
-        batch.ri[k] = ri;
-        batch.rj[k] = rj;
-        const Vec3 v = vi - p.velocity[j];
-        batch.vx[k] = v.x();
-        batch.vy[k] = v.y();
-        batch.vz[k] = v.z();
-        const Vec3& wj = p.omega[j];
-        batch.wix[k] = wi.x();
-        batch.wiy[k] = wi.y();
-        batch.wiz[k] = wi.z();
-        batch.wjx[k] = wj.x();
-        batch.wjy[k] = wj.y();
-        batch.wjz[k] = wj.z();
-        if constexpr (Viscous) batch.meff[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-        const Vec3& shear = nl.shear[e];
-        batch.sx[k] = shear.x();
-        batch.sy[k] = shear.y();
-        batch.sz[k] = shear.z();
-        if (batch.full()) flush();
+        return;
+      }
+      ++s.touching;
+      const int k = batch.count++;
+      batch.row[k] = i;
+      batch.entry[k] = e;
+      batch.dx[k] = d.x();
+      batch.dy[k] = d.y();
+      batch.dz[k] = d.z();
+      batch.ri[k] = ri;
+      batch.rj[k] = rj;
+      const Vec3 v = vi - p.velocity[j];
+      batch.vx[k] = v.x();
+      batch.vy[k] = v.y();
+      batch.vz[k] = v.z();
+      const Vec3& wj = p.omega[j];
+      batch.wix[k] = wi.x();
+      batch.wiy[k] = wi.y();
+      batch.wiz[k] = wi.z();
+      batch.wjx[k] = wj.x();
+      batch.wjy[k] = wj.y();
+      batch.wjz[k] = wj.z();
+      if constexpr (Viscous) batch.meff[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      const Vec3& shear = nl.shear[e];
+      batch.sx[k] = shear.x();
+      batch.sy[k] = shear.y();
+      batch.sz[k] = shear.z();
+      if (batch.full()) flush();
+    };
+    const std::size_t first_ball = region_begin(r, n);
+    const std::uint32_t first_entry = nl.row_offset[first_ball], end_entry = nl.row_offset[region_end];
+    if (2 * static_cast<std::size_t>(region_touching_[r]) >= end_entry - first_entry) {
+      // Mostly touching (a packed bed): row by row, each row's data loaded once.
+      for (std::size_t i = first_ball; i < region_end; ++i) {
+        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.omega[i];
+        const double ri = p.radius[i];
+        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
+          visit(static_cast<std::uint32_t>(i), xi, vi, wi, ri, e);
+      }
+    } else {
+      // Mostly apart (a flowing fill): rows of a few entries each end their loops unpredictably, so a
+      // pass without branches first keeps the entries that may touch or were touching (with a margin,
+      // so that the exact test in visit() decides), in list order.
+      std::uint32_t* const kept = pair_candidates_.data() + first_entry;
+      std::uint32_t count = 0;
+      for (std::uint32_t e = first_entry; e < end_entry; ++e) {
+        const std::uint32_t i = nl.row[e], j = nl.partner[e];
+        const double reach = p.radius[i] + p.radius[j];
+        kept[count] = e;
+        count += ((p.position[i] - p.position[j]).squaredNorm() < reach * reach * (1.0 + 1e-9)) | nl.touching[e];
+      }
+      for (std::uint32_t c = 0; c < count; ++c) {
+        const std::uint32_t e = kept[c], i = nl.row[e];
+        visit(i, p.position[i], p.velocity[i], p.omega[i], p.radius[i], e);
       }
     }
     flush();
     sums[r] = s;
+    region_touching_[r] = s.touching;
   }
   pair_spring_energy_ = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {
@@ -764,7 +792,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
-         held(block_loads_);
+         held(block_loads_) + held(region_touching_) + held(pair_candidates_);
 }
 
 void Simulation::trip(const std::string& what) {

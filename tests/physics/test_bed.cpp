@@ -17,8 +17,8 @@ namespace {
 
 /// 10 x 10 x 10 simple-cubic lattice at spacing 6.99 mm (1e-5 m initial overlaps) in a 70 mm box of
 /// six plane walls, gravity on, local damping 0.14, friction 0.1, dt = 1e-5 s: configs/bed.yaml at a
-/// twentieth of its size.
-Simulation bed(int resort_every_steps) {
+/// twentieth of its size. x_major: stored with x as the slowest index (the re-sort's raster is z-major).
+Simulation bed(int resort_every_steps, bool x_major = false) {
   SimulationConfig config = base_config(0.1);
   config.gravity = Vec3(0.0, 0.0, -9.81);
   config.damping = DampingModel::local;
@@ -30,10 +30,12 @@ Simulation bed(int resort_every_steps) {
   const int n = 10;
   const double spacing = 0.00699, box = 0.007 * n;
   ParticleStore p;
-  for (int iz = 0; iz < n; ++iz)
+  for (int a = 0; a < n; ++a)
     for (int iy = 0; iy < n; ++iy)
-      for (int ix = 0; ix < n; ++ix)
+      for (int b = 0; b < n; ++b) {
+        const int ix = x_major ? a : b, iz = x_major ? b : a;
         p.add(Vec3(0.003495, 0.003495, 0.003495) + spacing * Vec3(ix, iy, iz), Vec3::Zero(), kRadius, kDensity);
+      }
   return Simulation(config, p, box_walls(box, box, 0.2));
 }
 
@@ -99,7 +101,7 @@ TEST_CASE("re-sorting the particles does not change the bed trajectory beyond ro
   omp_set_num_threads(1);
   std::size_t moved_slots = 0;
   auto trajectory = [&](int resort_every_steps) {
-    Simulation sim = bed(resort_every_steps);
+    Simulation sim = bed(resort_every_steps, true);
     sim.run(1000);
     for (std::size_t i = 0; i < sim.particles().size(); ++i) moved_slots += sim.particles().id[i] != i;
     return positions_by_id(sim);

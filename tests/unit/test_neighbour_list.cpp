@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <random>
 #include <map>
+#include <numeric>
 #include <set>
 #include <utility>
 #include <vector>
@@ -265,10 +266,30 @@ TEST_CASE("permute moves every field and the wall history together, keyed by id"
     }
   }
   CHECK(moved > p.size() / 2);
-  // cell order really sorts by cell
+  // cell order really sorts by cell (of one radius)
   CellGrid grid;
-  grid.build(p.position, 2.0 * *std::max_element(p.radius.begin(), p.radius.end()) + nl.skin());
+  grid.build(p.position, *std::max_element(p.radius.begin(), p.radius.end()));
   for (std::size_t k = 1; k < p.size(); ++k) REQUIRE(grid.particle_cell[k - 1] <= grid.particle_cell[k]);
+}
+
+TEST_CASE("cell order of a shuffled lattice is the lattice's own z, y, x order", "[unit][neighbour]") {
+  // Touching balls on a simple-cubic lattice (spacing 0.999 diameters, as the bench's bed), stored
+  // in a random order; the re-sort must give back rows along x, then y, then z.
+  const double r = 0.0035, spacing = 0.999 * 2.0 * r;
+  const int nx = 7, ny = 5, nz = 4;
+  std::vector<Vec3> sites;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) sites.emplace_back(spacing * i, spacing * j, spacing * k);
+  std::vector<std::size_t> shuffled(sites.size());
+  std::iota(shuffled.begin(), shuffled.end(), std::size_t{0});
+  std::mt19937_64 rng(7);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  ParticleStore p;
+  for (std::size_t s : shuffled) p.add(sites[s], Vec3::Zero(), r, 500.0);
+  NeighbourList nl(0.2 * r);
+  p.permute(nl.cell_order(p));
+  for (std::size_t k = 0; k < sites.size(); ++k) REQUIRE(p.position[k] == sites[k]);
 }
 
 TEST_CASE("1 and 2 threads build identical lists", "[unit][neighbour]") {

@@ -14,7 +14,10 @@
 /// 0.13 (heat profile), 0.17 (sector pressures), 0.0026 (cover pressures, held by the servo), 0.033
 /// (residual), 0.078 (slip), 0.099 (shaft work) and 0.048 (servo position). That is as much as a real
 /// physics change: friction 0.1 -> 0.11 moved them by 0.21, 0.05, 0.16, 0.005, 0.036, 0.012, 0.091, 0.048;
-/// kn 2000 -> 2200 by 0.025, 0.075, 0.22, 0.003, 0.02, 0.0017, 0.031, 0.016. So a tolerance on aggregates
+/// kn 2000 -> 2200 by 0.025, 0.075, 0.22, 0.003, 0.02, 0.0017, 0.031, 0.016. Starting in cell order
+/// instead of the fill's order (2026-12-15, a change of summation order only) moved them by 0.126,
+/// 0.046, 0.139, 0.0107, 0.020, 0.0098, 0.087, 0.022: the cover pressures by four times the spread of
+/// the seven trials, so their loose tolerance is 0.025, not 0.01. So a tolerance on aggregates
 /// that survives a round-off change cannot see a 10 % physics change in a 0.5 s run. Hence two tiers:
 ///  - the same build (compiler, instruction set, C library: build_fingerprint() below, stored with the
 ///    figures): the run is bit-reproducible (the engine's trajectory does not depend on the thread
@@ -51,7 +54,7 @@ namespace {
 /// Tolerances, relative to the largest magnitude of a figure (for a profile: so that nearly empty bins
 /// do not dominate; for a scalar: itself). See the file comment.
 constexpr double kExact = 1e-9;
-const std::map<std::string, double> kLoose = {{"casing_pressure", 0.25}, {"cover_pressure", 0.01}, {"heat_rate", 0.25},
+const std::map<std::string, double> kLoose = {{"casing_pressure", 0.25}, {"cover_pressure", 0.025}, {"heat_rate", 0.25},
                                               {"residual", 0.1},         {"sector_pressure", 0.35}, {"servo_position", 0.1},
                                               {"shaft_work", 0.2},       {"slip", 0.15}};
 
