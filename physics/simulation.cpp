@@ -52,7 +52,10 @@ constexpr std::size_t kPairRegions = 16;
 /// First storage slot of pair region r (of kPairRegions) for n particles.
 std::size_t region_begin(std::size_t r, std::size_t n) { return r * n / kPairRegions; }
 
-double sign(double x) { return (x > 0.0) - (x < 0.0); }
+/// Local damping's term -magnitude sign(rate) (magnitude >= 0) as two selects instead of an integer
+/// sign, which g++ vectorises with fewer instructions: -magnitude for rate > 0, +magnitude for
+/// rate < 0, 0 at rest.
+double opposing(double magnitude, double rate) { return rate > 0.0 ? -magnitude : (rate < 0.0 ? magnitude : 0.0); }
 
 std::string format_vec(const Vec3& x) {
   char buf[96];
@@ -664,8 +667,8 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
       double fd[3], md[3];
       for (int c = 0; c < 3; ++c) {
         if constexpr (Model == Damping::local) {
-          fd[c] = -alpha * std::abs(f[c]) * sign(v[c]);
-          md[c] = -alpha * std::abs(tq[c]) * sign(w[c]);
+          fd[c] = opposing(alpha * std::abs(f[c]), v[c]);
+          md[c] = opposing(alpha * std::abs(tq[c]), w[c]);
           f[c] += fd[c];
           tq[c] += md[c];
         } else {
