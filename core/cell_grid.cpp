@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/counting_sort.hpp"
+
 namespace pressdem {
 
 void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
@@ -31,16 +33,10 @@ void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
   particle_cell.resize(n);
   // Capacity for the most cells any build may take, so that later builds allocate nothing.
   cell_start.reserve(static_cast<std::size_t>(max_cells) + 1);
-  cell_start.assign(cells + 1, 0);
-  // Counting sort in place: counts, running ends, then each cell filled from its end by a pass over
-  // the particles in descending order (so ascending within the cell), leaving each entry at its start.
-  for (std::size_t i = 0; i < n; ++i) {
-    particle_cell[i] = cell_of(position[i]);
-    ++cell_start[particle_cell[i]];
-  }
-  for (std::size_t c = 1; c <= cells; ++c) cell_start[c] += cell_start[c - 1];
+  for (std::size_t i = 0; i < n; ++i) particle_cell[i] = cell_of(position[i]);
   cell_particles.resize(n);
-  for (std::size_t i = n; i-- > 0;) cell_particles[--cell_start[particle_cell[i]]] = static_cast<std::uint32_t>(i);
+  counting_sort(n, cells, cell_start, [&](std::size_t i) { return particle_cell[i]; },
+                [&](std::size_t i, std::uint32_t slot) { cell_particles[slot] = static_cast<std::uint32_t>(i); });
 }
 
 std::uint32_t CellGrid::cell_of(const Vec3& x) const noexcept {

@@ -6,6 +6,8 @@
 
 #include <omp.h>
 
+#include "core/counting_sort.hpp"
+
 namespace pressdem {
 
 bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance) const {
@@ -116,13 +118,9 @@ void NeighbourList::build(const ParticleStore& particles) {
     thread_partners_[t] = std::move(mine);  // its capacity serves the next build
   }
 
-  reverse_offset.assign(n + 1, 0);
-  for (std::uint32_t j : partner) ++reverse_offset[j + 1];
-  for (std::size_t j = 0; j < n; ++j) reverse_offset[j + 1] += reverse_offset[j];
   reverse_slot.resize(partner.size());
-  fill_.assign(reverse_offset.begin(), reverse_offset.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) reverse_slot[e] = fill_[partner[e]]++;
+  counting_sort(partner.size(), n, reverse_offset, [&](std::size_t e) { return partner[e]; },
+                [&](std::size_t e, std::uint32_t slot) { reverse_slot[e] = slot; });
 
   carry_history(particles);
   reference_position.resize(n);
@@ -137,24 +135,20 @@ void NeighbourList::build(const ParticleStore& particles) {
 
 void NeighbourList::carry_history(const ParticleStore& particles) {
   if (old_shear_.empty()) return;
-  // Old pairs grouped by their lower id; the shear is stored as seen from the lower id.
+  // Old pairs grouped by their lower id; the shear is stored as seen from the lower id. Pairs whose
+  // lower id no longer exists go to a last group, `ids`, that no lookup reads.
   const std::size_t ids = particles.size();
-  std::vector<std::uint32_t>& start = carried_start_;
-  start.assign(ids + 1, 0);
-  for (std::size_t k = 0; k < old_shear_.size(); ++k)
-    if (std::min(old_row_id_[k], old_partner_id_[k]) < ids) ++start[std::min(old_row_id_[k], old_partner_id_[k]) + 1];
-  for (std::size_t a = 0; a < ids; ++a) start[a + 1] += start[a];
-  carried_high_.resize(start.back());
-  carried_shear_.resize(start.back());
-  fill_.assign(start.begin(), start.end() - 1);
-  for (std::size_t k = 0; k < old_shear_.size(); ++k) {
+  const std::vector<std::uint32_t>& start = carried_start_;
+  auto lower_id = [&](std::size_t k) {
+    return std::min<std::size_t>(std::min(old_row_id_[k], old_partner_id_[k]), ids);
+  };
+  carried_high_.resize(old_shear_.size());
+  carried_shear_.resize(old_shear_.size());
+  counting_sort(old_shear_.size(), ids + 1, carried_start_, lower_id, [&](std::size_t k, std::uint32_t slot) {
     const std::uint32_t a = old_row_id_[k], b = old_partner_id_[k];
-    const std::uint32_t lo = std::min(a, b);
-    if (lo >= ids) continue;
-    const std::uint32_t slot = fill_[lo]++;
     carried_high_[slot] = std::max(a, b);
     carried_shear_[slot] = a < b ? old_shear_[k] : Vec3(-old_shear_[k]);
-  }
+  });
   const std::size_t n = particles.size();
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
@@ -188,7 +182,7 @@ std::size_t NeighbourList::memory_bytes() const noexcept {
   return held(row_offset) + held(partner) + held(row) + held(shear) + held(reverse_offset) + held(reverse_slot) + held(touching) +
          held(reference_position) + held(previous_id_) + held(grid_.cell_start) + held(grid_.cell_particles) +
          held(grid_.particle_cell) + held(cell_position_) + held(cell_radius_) + held(thread_partners_) +
-         held(old_row_id_) + held(old_partner_id_) + held(old_shear_) + held(fill_) + held(carried_start_) +
+         held(old_row_id_) + held(old_partner_id_) + held(old_shear_) + held(carried_start_) +
          held(carried_high_) + held(carried_shear_) +
          std::accumulate(thread_partners_.begin(), thread_partners_.end(), std::size_t{0},
                          [&](std::size_t sum, const auto& v) { return sum + held(v); });

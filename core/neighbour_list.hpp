@@ -70,7 +70,6 @@ class NeighbourList {
   // More scratch of build(), kept so that a rebuild allocates nothing once the sizes are reached.
   std::vector<std::uint32_t> old_row_id_, old_partner_id_;  ///< ids of the old pairs with a shear history
   std::vector<Vec3> old_shear_;                             ///< their shear (m)
-  std::vector<std::uint32_t> fill_;                         ///< cursors of the counting sorts
   std::vector<std::uint32_t> carried_start_;                ///< old pairs grouped by lower id: group offsets
   std::vector<std::uint32_t> carried_high_;                 ///< their higher id
   std::vector<Vec3> carried_shear_;                         ///< their shear seen from the lower id (m)

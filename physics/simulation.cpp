@@ -95,6 +95,7 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
     config_.wall_contact.viscous_ratio = 0.0;
   }
   wall_loads_.resize(walls_.size());
+  region_touching_.assign(kPairRegions, 0);
 }
 
 void Simulation::initialise() {
@@ -475,7 +476,6 @@ void Simulation::compute_pair_contacts_as() {
 
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     pair_batches_.resize(omp_get_max_threads());
-  if (region_touching_.size() != kPairRegions) region_touching_.assign(kPairRegions, 0);
 
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {

@@ -140,49 +140,79 @@ TEST_CASE("the step books every pair force and torque as a brute-force sum over 
               Vec3(speed(rng), speed(rng), speed(rng)), kRadius * (1.0 + 0.05 * jitter(rng) / 1.5e-4), kDensity,
               Vec3(spin(rng), spin(rng), spin(rng)));
 
-  std::vector<Vec3> force(p.size()), torque(p.size(), Vec3::Zero());
+  // Forces and torques by brute force for a step of dt from zero shear histories.
   std::size_t contacts = 0, far_apart = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) force[i] = p.mass[i] * config.gravity;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::size_t j = i + 1; j < p.size(); ++j) {
-      const Vec3 d = p.position[i] - p.position[j];
-      const double dist = d.norm(), overlap = p.radius[i] + p.radius[j] - dist;
-      if (overlap <= 0.0) continue;
-      ++contacts;
-      far_apart += j - i > p.size() / 16;  // in another pair region whatever the region bounds
-      const Vec3 nrm = d / dist;
-      const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
-      const Vec3 v = p.velocity[i] - p.velocity[j] - (ai * p.omega[i] + aj * p.omega[j]).cross(nrm);
-      Vec3 shear = Vec3::Zero();
-      const ContactResult r = config.particle_contact.evaluate(
-          {nrm, overlap, v, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])}, shear, 0.0);
-      force[i] += r.force;
-      force[j] -= r.force;
-      torque[i] += (-ai * nrm).cross(r.force);
-      torque[j] += (-aj * nrm).cross(r.force);
-    }
+  auto brute_force = [&](double dt, std::vector<Vec3>& force, std::vector<Vec3>& torque) {
+    force.assign(p.size(), Vec3::Zero());
+    torque.assign(p.size(), Vec3::Zero());
+    contacts = far_apart = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) force[i] = p.mass[i] * config.gravity;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        const Vec3 d = p.position[i] - p.position[j];
+        const double dist = d.norm(), overlap = p.radius[i] + p.radius[j] - dist;
+        if (overlap <= 0.0) continue;
+        ++contacts;
+        far_apart += j - i > p.size() / 16;  // in another pair region whatever the region bounds
+        const Vec3 nrm = d / dist;
+        const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
+        const Vec3 v = p.velocity[i] - p.velocity[j] - (ai * p.omega[i] + aj * p.omega[j]).cross(nrm);
+        Vec3 shear = Vec3::Zero();
+        const ContactResult r = config.particle_contact.evaluate(
+            {nrm, overlap, v, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])}, shear, dt);
+        force[i] += r.force;
+        force[j] -= r.force;
+        torque[i] += (-ai * nrm).cross(r.force);
+        torque[j] += (-aj * nrm).cross(r.force);
+      }
+  };
+  std::vector<Vec3> force0, torque0, force1, torque1;
+  brute_force(config.dt, force1, torque1);
+  brute_force(0.0, force0, torque0);
   REQUIRE(contacts > 1500);
   REQUIRE(far_apart > 300);
 
-  double largest_force = 0.0, largest_torque = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    largest_force = std::max(largest_force, force[i].norm());
-    largest_torque = std::max(largest_torque, torque[i].norm());
-  }
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    Simulation sim(config, p, {});
-    sim.initialise();
+  auto compare = [&](const Simulation& sim, const std::vector<Vec3>& force, const std::vector<Vec3>& torque,
+                     const char* what) {
+    double largest_force = 0.0, largest_torque = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      largest_force = std::max(largest_force, force[i].norm());
+      largest_torque = std::max(largest_torque, torque[i].norm());
+    }
     const ParticleStore& q = sim.particles();
     double worst_force = 0.0, worst_torque = 0.0;
     for (std::size_t i = 0; i < q.size(); ++i) {
       worst_force = std::max(worst_force, (q.force[i] - force[q.id[i]]).norm());
       worst_torque = std::max(worst_torque, (q.torque[i] - torque[q.id[i]]).norm());
     }
-    INFO(threads << " thread(s): " << contacts << " contacts (" << far_apart << " between balls over n/16 slots apart); "
-                 << "worst force difference " << worst_force << " N of " << largest_force
-                 << " N, worst torque difference " << worst_torque << " N m of " << largest_torque << " N m");
+    INFO(what << ", " << omp_get_max_threads() << " thread(s): " << contacts << " contacts (" << far_apart
+              << " between balls over n/16 slots apart); worst force difference " << worst_force << " N of "
+              << largest_force << " N, worst torque difference " << worst_torque << " N m of " << largest_torque
+              << " N m");
     CHECK(worst_force <= 1e-12 * largest_force);
     CHECK(worst_torque <= 1e-12 * largest_torque);
+  };
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Simulation sim(config, p, {});
+    // The first evaluation knows no touching counts yet and walks every region by its candidate pass;
+    // evaluating again (now with the step's dt, from the same zero histories) walks the regions where
+    // at least half the entries touch row by row, which must be all of them here.
+    sim.initialise();
+    compare(sim, force0, torque0, "first evaluation (candidate pass)");
+    const NeighbourList& nl = sim.neighbours();
+    const ParticleStore& q = sim.particles();
+    for (std::size_t r = 0; r < 16; ++r) {
+      const std::size_t begin = r * q.size() / 16, end = (r + 1) * q.size() / 16;
+      std::size_t entries = 0, touching = 0;
+      for (std::size_t i = begin; i < end; ++i)
+        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e, ++entries) {
+          const std::uint32_t j = nl.partner[e];
+          touching += (q.position[i] - q.position[j]).norm() < q.radius[i] + q.radius[j];
+        }
+      REQUIRE(2 * touching >= entries);
+    }
+    sim.initialise();
+    compare(sim, force1, torque1, "second evaluation (row walk)");
   }
 }
