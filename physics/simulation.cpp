@@ -95,7 +95,6 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
     config_.wall_contact.viscous_ratio = 0.0;
   }
   wall_loads_.resize(walls_.size());
-  region_touching_.assign(kPairRegions, 0);
 }
 
 void Simulation::initialise() {
@@ -465,161 +464,16 @@ void Simulation::compute_pair_contacts() {
 
 template <bool Viscous>
 void Simulation::compute_pair_contacts_as() {
-  auto& p = particles_;
-  auto& nl = neighbours_;
-  const std::size_t n = p.size();
   std::vector<BlockSums>& sums = block_sums_;
   sums.assign(kPairRegions, BlockSums{});
-  const double dt = initialised_ ? config_.dt : 0.0;
-  const LinearContactLaw& law = config_.particle_contact;
-  ContactObserver* const observer = initialised_ ? observer_ : nullptr;
-
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     pair_batches_.resize(omp_get_max_threads());
-
+  const bool observed = initialised_ && observer_ != nullptr;
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     PairBatch& batch = pair_batches_[omp_get_thread_num()];
-    BlockSums s;
-    const std::size_t region_end = region_begin(r + 1, n);
-    // Evaluates the batch, then books its lanes in list order: each row's share onto its own
-    // force and torque, the partner's share onto the partner when it lies in this region, else into
-    // the entry's record (summed in the gather).
-    auto flush = [&]() __attribute__((noinline)) {
-      batch.evaluate<Viscous>(law, dt);
-      s.spring += batch.stored_sum;
-      s.slip += batch.slip_sum;
-      if (batch.largest_overlap_fraction > s.overlap) {  // the first lane with the largest overlap
-        int k = 0;
-        while (k + 1 < batch.count && batch.overlap_fraction[k] != batch.largest_overlap_fraction) ++k;
-        s.overlap = batch.largest_overlap_fraction;
-        s.overlap_a = p.id[batch.row[k]];
-        s.overlap_b = p.id[nl.partner[batch.entry[k]]];
-        s.overlap_wall = -1;
-      }
-      for (int k = 0; k < batch.count;) {
-        // One run of lanes of the same row: its force and torque are summed in registers.
-        const std::uint32_t i = batch.row[k];
-        Vec3 f = p.force[i], tq = p.torque[i];
-        for (; k < batch.count && batch.row[k] == i; ++k) {
-          const std::uint32_t e = batch.entry[k];
-          nl.shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
-          const std::uint32_t j = nl.partner[e];
-          const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
-          const Vec3 tj(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
-          const std::uint32_t record = entry_record_[e];
-          const bool inside = record == kNoRecord;
-          if (inside) {
-            p.force[j] -= fk;
-            p.torque[j] += tj;
-          } else {
-            pair_terms_[record] = {fk, tj};
-          }
-          nl.touching[e] = 1;
-          f += fk;
-          tq += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
-          if constexpr (Viscous) {
-            const Vec3 dfk(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
-            const Vec3 dtj(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
-            if (inside) {
-              dashpot_force_[j] -= dfk;
-              dashpot_torque_[j] += dtj;
-            } else {
-              pair_dashpot_force_[record] = dfk;
-              pair_dashpot_torque_[record] = dtj;
-            }
-            dashpot_force_[i] += dfk;
-            dashpot_torque_[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
-          }
-          if (observer)
-            observer->on_pair(static_cast<int>(r), {i, j,
-                                        p.position[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
-                                        batch.normal_force[k], batch.slip[k]});
-        }
-        p.force[i] = f;
-        p.torque[i] = tq;
-      }
-      batch.count = 0;
-    };
-    // One list entry of row i: cleared when apart (once, when the contact ends or after a rebuild),
-    // else queued in the batch.
-    auto visit = [&](std::uint32_t i, const Vec3& xi, const Vec3& vi, const Vec3& wi, double ri, std::uint32_t e) {
-      const std::uint32_t j = nl.partner[e];
-      const Vec3 d = xi - p.position[j];
-      const double rj = p.radius[j];
-      const double reach = ri + rj;
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= reach * reach) {
-        if (nl.touching[e]) {
-          nl.touching[e] = 0;
-          nl.shear[e].setZero();
-          if (const std::uint32_t record = entry_record_[e]; record != kNoRecord) {
-            pair_terms_[record] = PairTerm{};
-            if constexpr (Viscous) {
-              pair_dashpot_force_[record].setZero();
-              pair_dashpot_torque_[record].setZero();
-            }
-          }
-        }
-        return;
-      }
-      ++s.touching;
-      const int k = batch.count++;
-      batch.row[k] = i;
-      batch.entry[k] = e;
-      batch.dx[k] = d.x();
-      batch.dy[k] = d.y();
-      batch.dz[k] = d.z();
-      batch.ri[k] = ri;
-      batch.rj[k] = rj;
-      const Vec3 v = vi - p.velocity[j];
-      batch.vx[k] = v.x();
-      batch.vy[k] = v.y();
-      batch.vz[k] = v.z();
-      const Vec3& wj = p.omega[j];
-      batch.wix[k] = wi.x();
-      batch.wiy[k] = wi.y();
-      batch.wiz[k] = wi.z();
-      batch.wjx[k] = wj.x();
-      batch.wjy[k] = wj.y();
-      batch.wjz[k] = wj.z();
-      if constexpr (Viscous) batch.meff[k] = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      const Vec3& shear = nl.shear[e];
-      batch.sx[k] = shear.x();
-      batch.sy[k] = shear.y();
-      batch.sz[k] = shear.z();
-      if (batch.full()) flush();
-    };
-    const std::size_t first_ball = region_begin(r, n);
-    const std::uint32_t first_entry = nl.row_offset[first_ball], end_entry = nl.row_offset[region_end];
-    if (2 * static_cast<std::size_t>(region_touching_[r]) >= end_entry - first_entry) {
-      // Mostly touching (a packed bed): row by row, each row's data loaded once.
-      for (std::size_t i = first_ball; i < region_end; ++i) {
-        const Vec3 xi = p.position[i], vi = p.velocity[i], wi = p.omega[i];
-        const double ri = p.radius[i];
-        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
-          visit(static_cast<std::uint32_t>(i), xi, vi, wi, ri, e);
-      }
-    } else {
-      // Mostly apart (a flowing fill): rows of a few entries each end their loops unpredictably, so a
-      // pass without branches first keeps the entries that may touch or were touching (with a margin,
-      // so that the exact test in visit() decides), in list order.
-      std::uint32_t* const kept = pair_candidates_.data() + first_entry;
-      std::uint32_t count = 0;
-      for (std::uint32_t e = first_entry; e < end_entry; ++e) {
-        const std::uint32_t i = nl.row[e], j = nl.partner[e];
-        const double reach = p.radius[i] + p.radius[j];
-        kept[count] = e;
-        count += ((p.position[i] - p.position[j]).squaredNorm() < reach * reach * (1.0 + 1e-9)) | nl.touching[e];
-      }
-      for (std::uint32_t c = 0; c < count; ++c) {
-        const std::uint32_t e = kept[c], i = nl.row[e];
-        visit(i, p.position[i], p.velocity[i], p.omega[i], p.radius[i], e);
-      }
-    }
-    flush();
-    sums[r] = s;
-    region_touching_[r] = s.touching;
+    if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
+    else compute_pair_region<Viscous, false>(r, batch, sums[r]);
   }
   pair_spring_energy_ = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {
@@ -627,6 +481,135 @@ void Simulation::compute_pair_contacts_as() {
     step_slip_ += sums[b].slip;
     if (sums[b].overlap > max_overlap_.fraction)
       max_overlap_ = {sums[b].overlap, sums[b].overlap_a, sums[b].overlap_b, -1};
+  }
+}
+
+template <bool Viscous, bool Observed>
+void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s) {
+  const std::size_t n = particles_.size();
+  const double dt = initialised_ ? config_.dt : 0.0;
+  const LinearContactLaw& law = config_.particle_contact;
+  // Plain pointers, so that the loops keep them in registers: nothing here resizes the arrays.
+  const Vec3* const x = particles_.position.data();
+  const Vec3* const v = particles_.velocity.data();
+  const Vec3* const w = particles_.omega.data();
+  const double* const radius = particles_.radius.data();
+  const double* const mass = particles_.mass.data();
+  const std::uint32_t* const id = particles_.id.data();
+  Vec3* const force = particles_.force.data();
+  Vec3* const torque = particles_.torque.data();
+  const std::uint32_t* const row = neighbours_.row.data();
+  const std::uint32_t* const partner = neighbours_.partner.data();
+  Vec3* const shear = neighbours_.shear.data();
+  std::uint8_t* const touching = neighbours_.touching.data();
+  const std::uint32_t* const record_of = entry_record_.data();
+  PairTerm* const terms = pair_terms_.data();
+  Vec3* const dashpot_force = dashpot_force_.data();
+  Vec3* const dashpot_torque = dashpot_torque_.data();
+  Vec3* const record_dashpot_force = pair_dashpot_force_.data();
+  Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
+  ContactObserver* const observer = observer_;
+
+  // The touching entries of the region, in list order, kept without a branch (rows of a few entries
+  // and scattered apart pairs would mispredict one). A pair found apart that touched before has its
+  // history and record cleared.
+  const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
+  const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
+  std::uint32_t* const kept = pair_candidates_.data() + first;
+  std::uint32_t count = 0;
+  for (std::uint32_t e = first; e < end; ++e) {
+    const std::uint32_t i = row[e], j = partner[e];
+    const double reach = radius[i] + radius[j];
+    const bool touches = (x[i] - x[j]).squaredNorm() < reach * reach;
+    kept[count] = e;
+    count += touches;
+    if (!touches & (touching[e] != 0)) {
+      touching[e] = 0;
+      shear[e].setZero();
+      if (const std::uint32_t record = record_of[e]; record != kNoRecord) {
+        terms[record] = PairTerm{};
+        if constexpr (Viscous) {
+          record_dashpot_force[record].setZero();
+          record_dashpot_torque[record].setZero();
+        }
+      }
+    }
+  }
+
+  for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {
+    const int lanes = static_cast<int>(std::min<std::uint32_t>(PairBatch::kSize, count - start));
+    for (int k = 0; k < lanes; ++k) {
+      const std::uint32_t e = kept[start + k], i = row[e], j = partner[e];
+      batch.row[k] = i;
+      batch.entry[k] = e;
+      const Vec3 d = x[i] - x[j], dv = v[i] - v[j], hist = shear[e];
+      batch.dx[k] = d.x();
+      batch.dy[k] = d.y();
+      batch.dz[k] = d.z();
+      batch.ri[k] = radius[i];
+      batch.rj[k] = radius[j];
+      batch.vx[k] = dv.x();
+      batch.vy[k] = dv.y();
+      batch.vz[k] = dv.z();
+      batch.wix[k] = w[i].x();
+      batch.wiy[k] = w[i].y();
+      batch.wiz[k] = w[i].z();
+      batch.wjx[k] = w[j].x();
+      batch.wjy[k] = w[j].y();
+      batch.wjz[k] = w[j].z();
+      if constexpr (Viscous) batch.meff[k] = mass[i] * mass[j] / (mass[i] + mass[j]);
+      batch.sx[k] = hist.x();
+      batch.sy[k] = hist.y();
+      batch.sz[k] = hist.z();
+    }
+    batch.count = lanes;
+    batch.evaluate<Viscous>(law, dt);
+    s.spring += batch.stored_sum;
+    s.slip += batch.slip_sum;
+    if (batch.largest_overlap_fraction > s.overlap) {  // the first lane with the largest overlap
+      int k = 0;
+      while (k + 1 < lanes && batch.overlap_fraction[k] != batch.largest_overlap_fraction) ++k;
+      s.overlap = batch.largest_overlap_fraction;
+      s.overlap_a = id[batch.row[k]];
+      s.overlap_b = id[partner[batch.entry[k]]];
+      s.overlap_wall = -1;
+    }
+    // Books the lanes in list order: the row's share onto its own force and torque, the partner's
+    // share onto the partner when it lies in this region, else into the entry's record (summed in
+    // the gather).
+    for (int k = 0; k < lanes; ++k) {
+      const std::uint32_t i = batch.row[k], e = batch.entry[k], j = partner[e];
+      shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
+      touching[e] = 1;
+      const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
+      const Vec3 tj(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
+      const std::uint32_t record = record_of[e];
+      const bool inside = record == kNoRecord;
+      if (inside) {
+        force[j] -= fk;
+        torque[j] += tj;
+      } else {
+        terms[record] = {fk, tj};
+      }
+      force[i] += fk;
+      torque[i] += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
+      if constexpr (Viscous) {
+        const Vec3 dfk(batch.dfx[k], batch.dfy[k], batch.dfz[k]);
+        const Vec3 dtj(batch.dtjx[k], batch.dtjy[k], batch.dtjz[k]);
+        if (inside) {
+          dashpot_force[j] -= dfk;
+          dashpot_torque[j] += dtj;
+        } else {
+          record_dashpot_force[record] = dfk;
+          record_dashpot_torque[record] = dtj;
+        }
+        dashpot_force[i] += dfk;
+        dashpot_torque[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
+      }
+      if constexpr (Observed)
+        observer->on_pair(static_cast<int>(r), {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
+                                                batch.normal_force[k], batch.slip[k]});
+    }
   }
 }
 
@@ -795,7 +778,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
-         held(block_loads_) + held(region_touching_) + held(pair_candidates_);
+         held(block_loads_) + held(pair_candidates_);
 }
 
 void Simulation::trip(const std::string& what) {

@@ -130,7 +130,6 @@ class Simulation {
     std::uint32_t overlap_a = 0, overlap_b = UINT32_MAX;
     int overlap_wall = -1;
     std::uint32_t nonfinite = UINT32_MAX;
-    std::uint32_t touching = 0;    ///< pair loop: list entries of the region found touching
   };
   /// Sums over one block of particles of what depends on the positions only.
   struct PositionSums {
@@ -163,6 +162,10 @@ class Simulation {
   void compute_pair_contacts();
   template <bool Viscous>
   void compute_pair_contacts_as();
+  /// The pairs of pair region r (batch: the calling thread's scratch, s: the region's sums);
+  /// Observed: tell the observer of every touching pair.
+  template <bool Viscous, bool Observed>
+  void compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s);
   enum class Damping { none, local, viscous };
   void gather_and_finish(bool kick);
   template <Damping Model>
@@ -212,10 +215,8 @@ class Simulation {
   std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
-  /// Per pair region: its touching list entries in the last step, which picks how the next step walks it.
-  std::vector<std::uint32_t> region_touching_;
-  /// Scratch of the pair loop, one slot per list entry: the entries of a mostly apart region that
-  /// may touch, each region in its own range of entries.
+  /// Scratch of the pair loop, one slot per list entry: the touching entries of each pair region,
+  /// in the region's own range of entries.
   std::vector<std::uint32_t> pair_candidates_;
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner

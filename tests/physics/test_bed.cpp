@@ -195,24 +195,11 @@ TEST_CASE("the step books every pair force and torque as a brute-force sum over 
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     Simulation sim(config, p, {});
-    // The first evaluation knows no touching counts yet and walks every region by its candidate pass;
-    // evaluating again (now with the step's dt, from the same zero histories) walks the regions where
-    // at least half the entries touch row by row, which must be all of them here.
+    // The first evaluation with dt = 0 (no shear increment), the second with the step's dt from the
+    // same zero histories: both against the brute force.
     sim.initialise();
-    compare(sim, force0, torque0, "first evaluation (candidate pass)");
-    const NeighbourList& nl = sim.neighbours();
-    const ParticleStore& q = sim.particles();
-    for (std::size_t r = 0; r < 16; ++r) {
-      const std::size_t begin = r * q.size() / 16, end = (r + 1) * q.size() / 16;
-      std::size_t entries = 0, touching = 0;
-      for (std::size_t i = begin; i < end; ++i)
-        for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e, ++entries) {
-          const std::uint32_t j = nl.partner[e];
-          touching += (q.position[i] - q.position[j]).norm() < q.radius[i] + q.radius[j];
-        }
-      REQUIRE(2 * touching >= entries);
-    }
+    compare(sim, force0, torque0, "first evaluation (dt = 0)");
     sim.initialise();
-    compare(sim, force1, torque1, "second evaluation (row walk)");
+    compare(sim, force1, torque1, "second evaluation (the step's dt)");
   }
 }
