@@ -45,6 +45,57 @@ struct alignas(64) PairBatch {
 
   bool full() const noexcept { return count == kSize; }
 
+  /// The particles' arrays as plain components: component c of ball i is [3 i + c], of entry e [3 e + c].
+  struct Sources {
+    const std::uint32_t* row;      ///< per list entry: its row particle i
+    const std::uint32_t* partner;  ///< per list entry: its partner j
+    const double* position;        ///< m
+    const double* velocity;        ///< m/s
+    const double* omega;           ///< rad/s
+    const double* radius;          ///< m
+    const double* mass;            ///< kg
+    const double* shear;           ///< per list entry (m)
+  };
+
+  /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], in one
+  /// loop without branches that the compiler vectorises (gathers, one store per SIMD lane group).
+  /// Viscous: also the effective masses.
+  template <bool Viscous>
+  void load(int lanes, const std::uint32_t* __restrict entries, const Sources& from) noexcept {
+    const std::uint32_t* __restrict const rows = from.row;
+    const std::uint32_t* __restrict const partners = from.partner;
+    const double* __restrict const x = from.position;
+    const double* __restrict const v = from.velocity;
+    const double* __restrict const w = from.omega;
+    const double* __restrict const r = from.radius;
+    const double* __restrict const m = from.mass;
+    const double* __restrict const hist = from.shear;
+    for (int k = 0; k < lanes; ++k) {
+      const std::size_t e = entries[k], i = rows[e], j = partners[e];
+      row[k] = static_cast<std::uint32_t>(i);
+      entry[k] = static_cast<std::uint32_t>(e);
+      dx[k] = x[3 * i] - x[3 * j];
+      dy[k] = x[3 * i + 1] - x[3 * j + 1];
+      dz[k] = x[3 * i + 2] - x[3 * j + 2];
+      ri[k] = r[i];
+      rj[k] = r[j];
+      vx[k] = v[3 * i] - v[3 * j];
+      vy[k] = v[3 * i + 1] - v[3 * j + 1];
+      vz[k] = v[3 * i + 2] - v[3 * j + 2];
+      wix[k] = w[3 * i];
+      wiy[k] = w[3 * i + 1];
+      wiz[k] = w[3 * i + 2];
+      wjx[k] = w[3 * j];
+      wjy[k] = w[3 * j + 1];
+      wjz[k] = w[3 * j + 2];
+      if constexpr (Viscous) meff[k] = m[i] * m[j] / (m[i] + m[j]);
+      sx[k] = hist[3 * e];
+      sy[k] = hist[3 * e + 1];
+      sz[k] = hist[3 * e + 2];
+    }
+    count = lanes;
+  }
+
   /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.
   template <bool ViscousLaw>
   void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {

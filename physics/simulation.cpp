@@ -536,33 +536,10 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
     }
   }
 
+  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data()};
   for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {
     const int lanes = static_cast<int>(std::min<std::uint32_t>(PairBatch::kSize, count - start));
-    for (int k = 0; k < lanes; ++k) {
-      const std::uint32_t e = kept[start + k], i = row[e], j = partner[e];
-      batch.row[k] = i;
-      batch.entry[k] = e;
-      const Vec3 d = x[i] - x[j], dv = v[i] - v[j], hist = shear[e];
-      batch.dx[k] = d.x();
-      batch.dy[k] = d.y();
-      batch.dz[k] = d.z();
-      batch.ri[k] = radius[i];
-      batch.rj[k] = radius[j];
-      batch.vx[k] = dv.x();
-      batch.vy[k] = dv.y();
-      batch.vz[k] = dv.z();
-      batch.wix[k] = w[i].x();
-      batch.wiy[k] = w[i].y();
-      batch.wiz[k] = w[i].z();
-      batch.wjx[k] = w[j].x();
-      batch.wjy[k] = w[j].y();
-      batch.wjz[k] = w[j].z();
-      if constexpr (Viscous) batch.meff[k] = mass[i] * mass[j] / (mass[i] + mass[j]);
-      batch.sx[k] = hist.x();
-      batch.sy[k] = hist.y();
-      batch.sz[k] = hist.z();
-    }
-    batch.count = lanes;
+    batch.load<Viscous>(lanes, kept + start, sources);
     batch.evaluate<Viscous>(law, dt);
     s.spring += batch.stored_sum;
     s.slip += batch.slip_sum;
