@@ -8,6 +8,10 @@
 #include <cmath>
 #include <cstdint>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include "physics/contact_law.hpp"
 
 namespace pressdem {
@@ -55,6 +59,7 @@ struct alignas(64) PairBatch {
     const double* radius;          ///< m
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
+    bool small_indices;            ///< 3 x (particle count) and 3 x (entry count) fit an int32
   };
 
   /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], in one
@@ -70,7 +75,46 @@ struct alignas(64) PairBatch {
     const double* __restrict const r = from.radius;
     const double* __restrict const m = from.mass;
     const double* __restrict const hist = from.shear;
-    for (int k = 0; k < lanes; ++k) {
+    int k = 0;
+#if defined(__AVX512F__)
+    // Eight lanes at a time by gathers (indices 3 i, 3 j, 3 e must fit an int32: from.small_indices).
+    if (from.small_indices)
+      for (; k + 8 <= lanes; k += 8) {
+        const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entries + k));
+        const __m256i ik = _mm256_i32gather_epi32(reinterpret_cast<const int*>(rows), ek, 4);
+        const __m256i jk = _mm256_i32gather_epi32(reinterpret_cast<const int*>(partners), ek, 4);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + k), ik);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(entry.data() + k), ek);
+        const __m256i three = _mm256_set1_epi32(3);
+        const __m256i i3 = _mm256_mullo_epi32(ik, three), j3 = _mm256_mullo_epi32(jk, three);
+        const __m256i e3 = _mm256_mullo_epi32(ek, three);
+        auto at = [](const double* base, __m256i index) {
+          return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
+        };
+        _mm512_storeu_pd(dx.data() + k, _mm512_sub_pd(at(x, i3), at(x, j3)));
+        _mm512_storeu_pd(dy.data() + k, _mm512_sub_pd(at(x + 1, i3), at(x + 1, j3)));
+        _mm512_storeu_pd(dz.data() + k, _mm512_sub_pd(at(x + 2, i3), at(x + 2, j3)));
+        _mm512_storeu_pd(ri.data() + k, at(r, ik));
+        _mm512_storeu_pd(rj.data() + k, at(r, jk));
+        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(at(v, i3), at(v, j3)));
+        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(at(v + 1, i3), at(v + 1, j3)));
+        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(at(v + 2, i3), at(v + 2, j3)));
+        _mm512_storeu_pd(wix.data() + k, at(w, i3));
+        _mm512_storeu_pd(wiy.data() + k, at(w + 1, i3));
+        _mm512_storeu_pd(wiz.data() + k, at(w + 2, i3));
+        _mm512_storeu_pd(wjx.data() + k, at(w, j3));
+        _mm512_storeu_pd(wjy.data() + k, at(w + 1, j3));
+        _mm512_storeu_pd(wjz.data() + k, at(w + 2, j3));
+        if constexpr (Viscous) {
+          const __m512d mi = at(m, ik), mj = at(m, jk);
+          _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));
+        }
+        _mm512_storeu_pd(sx.data() + k, at(hist, e3));
+        _mm512_storeu_pd(sy.data() + k, at(hist + 1, e3));
+        _mm512_storeu_pd(sz.data() + k, at(hist + 2, e3));
+      }
+#endif
+    for (; k < lanes; ++k) {
       const std::size_t e = entries[k], i = rows[e], j = partners[e];
       row[k] = static_cast<std::uint32_t>(i);
       entry[k] = static_cast<std::uint32_t>(e);

@@ -11,6 +11,10 @@
 
 #include <omp.h>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace pressdem {
 
 namespace {
@@ -510,33 +514,69 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
   ContactObserver* const observer = observer_;
 
+  // A pair found apart that touched before has its history and record cleared.
+  auto end_contact = [&](std::uint32_t e) {
+    touching[e] = 0;
+    shear[e].setZero();
+    if (const std::uint32_t record = record_of[e]; record != kNoRecord) {
+      terms[record] = PairTerm{};
+      if constexpr (Viscous) {
+        record_dashpot_force[record].setZero();
+        record_dashpot_torque[record].setZero();
+      }
+    }
+  };
   // The touching entries of the region, in list order, kept without a branch (rows of a few entries
-  // and scattered apart pairs would mispredict one). A pair found apart that touched before has its
-  // history and record cleared.
+  // and scattered apart pairs would mispredict one).
   const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
   const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
   std::uint32_t* const kept = pair_candidates_.data() + first;
+  const double* const xs = x->data();
+  const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
   std::uint32_t count = 0;
-  for (std::uint32_t e = first; e < end; ++e) {
+  std::uint32_t e = first;
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+  // Eight entries at a time (the last group masked): gathers, the squared distance rounded as the
+  // scalar loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), a compress of the
+  // touching ones.
+  if (small)
+    for (; e < end; e += 8) {
+      const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
+      const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+      const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
+      const __m256i i3 = _mm256_mullo_epi32(ik, _mm256_set1_epi32(3)), j3 = _mm256_mullo_epi32(jk, _mm256_set1_epi32(3));
+      auto at = [lanes](const double* base, __m256i index) {
+        return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8);
+      };
+      constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
+      const __m512d dx = _mm512_sub_pd(at(xs, i3), at(xs, j3));
+      const __m512d dy = _mm512_sub_pd(at(xs + 1, i3), at(xs + 1, j3));
+      const __m512d dz = _mm512_sub_pd(at(xs + 2, i3), at(xs + 2, j3));
+      const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
+                                                     _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
+      const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
+      const __m512d reach = _mm512_add_pd(at(radius, ik), at(radius, jk));
+      const __mmask8 touches = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+      if (lanes == 0xff)  // count <= e - first, so the eight slots stay inside the region's own
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept + count), _mm256_maskz_compress_epi32(touches, ek));
+      else
+        _mm256_mask_compressstoreu_epi32(kept + count, touches, ek);
+      count += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(touches)));
+      const __m128i was = _mm_maskz_loadu_epi8(lanes, touching + e);
+      for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
+        end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
+    }
+#endif
+  for (; e < end; ++e) {
     const std::uint32_t i = row[e], j = partner[e];
     const double reach = radius[i] + radius[j];
     const bool touches = (x[i] - x[j]).squaredNorm() < reach * reach;
     kept[count] = e;
     count += touches;
-    if (!touches & (touching[e] != 0)) {
-      touching[e] = 0;
-      shear[e].setZero();
-      if (const std::uint32_t record = record_of[e]; record != kNoRecord) {
-        terms[record] = PairTerm{};
-        if constexpr (Viscous) {
-          record_dashpot_force[record].setZero();
-          record_dashpot_torque[record].setZero();
-        }
-      }
-    }
+    if (!touches & (touching[e] != 0)) end_contact(e);
   }
 
-  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data()};
+  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data(), small};
   for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {
     const int lanes = static_cast<int>(std::min<std::uint32_t>(PairBatch::kSize, count - start));
     batch.load<Viscous>(lanes, kept + start, sources);
