@@ -15,6 +15,16 @@
 #include <immintrin.h>
 #endif
 
+/// The per-ball loops stream whole particle arrays and take 512-bit vectors where the target has
+/// them (g++ prefers 256 bits otherwise): measured 1 to 3 ns less integration per particle-step in
+/// the dense bed. The per-ball arithmetic is the same; the energy sums may round differently (the
+/// main scene's regression exact tier still passes).
+#if defined(__x86_64__)
+#define PRESSDEM_WIDE_SIMD __attribute__((target("prefer-vector-width=512")))
+#else
+#define PRESSDEM_WIDE_SIMD
+#endif
+
 namespace pressdem {
 
 namespace {
@@ -188,7 +198,7 @@ void Simulation::kick_drift_and_measure() {
 }
 
 template <bool Move, bool Built>
-void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
+PRESSDEM_WIDE_SIMD void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
@@ -638,7 +648,7 @@ void Simulation::gather_and_finish(bool kick) {
 }
 
 template <Simulation::Damping Model, bool Kick>
-void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
+PRESSDEM_WIDE_SIMD void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double alpha = config_.local_damping;
