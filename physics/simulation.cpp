@@ -498,32 +498,18 @@ void Simulation::compute_pair_contacts_as() {
   }
 }
 
-template <bool Viscous, bool Observed>
-void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s) {
-  const std::size_t n = particles_.size();
-  const double dt = initialised_ ? config_.dt : 0.0;
-  const LinearContactLaw& law = config_.particle_contact;
-  // Plain pointers, so that the loops keep them in registers: nothing here resizes the arrays.
+template <bool Viscous>
+std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, bool small, std::uint32_t* kept) {
   const Vec3* const x = particles_.position.data();
-  const Vec3* const v = particles_.velocity.data();
-  const Vec3* const w = particles_.omega.data();
   const double* const radius = particles_.radius.data();
-  const double* const mass = particles_.mass.data();
-  const std::uint32_t* const id = particles_.id.data();
-  Vec3* const force = particles_.force.data();
-  Vec3* const torque = particles_.torque.data();
   const std::uint32_t* const row = neighbours_.row.data();
   const std::uint32_t* const partner = neighbours_.partner.data();
   Vec3* const shear = neighbours_.shear.data();
   std::uint8_t* const touching = neighbours_.touching.data();
   const std::uint32_t* const record_of = entry_record_.data();
   PairTerm* const terms = pair_terms_.data();
-  Vec3* const dashpot_force = dashpot_force_.data();
-  Vec3* const dashpot_torque = dashpot_torque_.data();
   Vec3* const record_dashpot_force = pair_dashpot_force_.data();
   Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
-  ContactObserver* const observer = observer_;
-
   // A pair found apart that touched before has its history and record cleared.
   auto end_contact = [&](std::uint32_t e) {
     touching[e] = 0;
@@ -536,13 +522,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
       }
     }
   };
-  // The touching entries of the region, in list order, kept without a branch (rows of a few entries
-  // and scattered apart pairs would mispredict one).
-  const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
-  const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
-  std::uint32_t* const kept = pair_candidates_.data() + first;
-  const double* const xs = x->data();
-  const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
+  const double* const xs = particles_.position.front().data();
   std::uint32_t count = 0;
   std::uint32_t e = first;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
@@ -585,6 +565,43 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
     count += touches;
     if (!touches & (touching[e] != 0)) end_contact(e);
   }
+
+  return count;
+}
+
+template <bool Viscous, bool Observed>
+void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s) {
+  const std::size_t n = particles_.size();
+  const double dt = initialised_ ? config_.dt : 0.0;
+  const LinearContactLaw& law = config_.particle_contact;
+  // Plain pointers, so that the loops keep them in registers: nothing here resizes the arrays.
+  const Vec3* const x = particles_.position.data();
+  const Vec3* const v = particles_.velocity.data();
+  const Vec3* const w = particles_.omega.data();
+  const double* const radius = particles_.radius.data();
+  const double* const mass = particles_.mass.data();
+  const std::uint32_t* const id = particles_.id.data();
+  Vec3* const force = particles_.force.data();
+  Vec3* const torque = particles_.torque.data();
+  const std::uint32_t* const row = neighbours_.row.data();
+  const std::uint32_t* const partner = neighbours_.partner.data();
+  Vec3* const shear = neighbours_.shear.data();
+  std::uint8_t* const touching = neighbours_.touching.data();
+  const std::uint32_t* const record_of = entry_record_.data();
+  PairTerm* const terms = pair_terms_.data();
+  Vec3* const dashpot_force = dashpot_force_.data();
+  Vec3* const dashpot_torque = dashpot_torque_.data();
+  Vec3* const record_dashpot_force = pair_dashpot_force_.data();
+  Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
+  ContactObserver* const observer = observer_;
+
+  // The touching entries of the region, in list order, kept without a branch (rows of a few entries
+  // and scattered apart pairs would mispredict one).
+  const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
+  const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
+  std::uint32_t* const kept = pair_candidates_.data() + first;
+  const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
+  const std::uint32_t count = keep_touching<Viscous>(first, end, small, kept);
 
   const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data(), small};
   for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {

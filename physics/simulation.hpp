@@ -166,6 +166,11 @@ class Simulation {
   /// Observed: tell the observer of every touching pair.
   template <bool Viscous, bool Observed>
   void compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s);
+  /// Writes the list entries first .. end - 1 that touch into kept[0 ..], in list order, and returns
+  /// their count; clears the history and record of the entries that touched and are now apart.
+  /// small: 3 x (particle count) and 3 x (entry count) fit an int32 (the AVX-512 gathers' indices).
+  template <bool Viscous>
+  std::uint32_t keep_touching(std::uint32_t first, std::uint32_t end, bool small, std::uint32_t* kept);
   enum class Damping { none, local, viscous };
   void gather_and_finish(bool kick);
   template <Damping Model>
