@@ -498,18 +498,19 @@ void Simulation::compute_pair_contacts_as() {
   }
 }
 
+Simulation::PairArrays Simulation::pair_arrays() noexcept {
+  auto& p = particles_;
+  auto& nl = neighbours_;
+  return {p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(), p.mass.data(), p.id.data(),
+          p.force.data(),    p.torque.data(),   nl.row.data(),   nl.partner.data(), nl.shear.data(),
+          nl.touching.data(), entry_record_.data(), pair_terms_.data(), dashpot_force_.data(),
+          dashpot_torque_.data(), pair_dashpot_force_.data(), pair_dashpot_torque_.data()};
+}
+
 template <bool Viscous>
 std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, bool small, std::uint32_t* kept) {
-  const Vec3* const x = particles_.position.data();
-  const double* const radius = particles_.radius.data();
-  const std::uint32_t* const row = neighbours_.row.data();
-  const std::uint32_t* const partner = neighbours_.partner.data();
-  Vec3* const shear = neighbours_.shear.data();
-  std::uint8_t* const touching = neighbours_.touching.data();
-  const std::uint32_t* const record_of = entry_record_.data();
-  PairTerm* const terms = pair_terms_.data();
-  Vec3* const record_dashpot_force = pair_dashpot_force_.data();
-  Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
+  const auto [x, v, w, radius, mass, id, force, torque, row, partner, shear, touching, record_of, terms,
+              dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays();
   // A pair found apart that touched before has its history and record cleared.
   auto end_contact = [&](std::uint32_t e) {
     touching[e] = 0;
@@ -574,25 +575,8 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   const std::size_t n = particles_.size();
   const double dt = initialised_ ? config_.dt : 0.0;
   const LinearContactLaw& law = config_.particle_contact;
-  // Plain pointers, so that the loops keep them in registers: nothing here resizes the arrays.
-  const Vec3* const x = particles_.position.data();
-  const Vec3* const v = particles_.velocity.data();
-  const Vec3* const w = particles_.omega.data();
-  const double* const radius = particles_.radius.data();
-  const double* const mass = particles_.mass.data();
-  const std::uint32_t* const id = particles_.id.data();
-  Vec3* const force = particles_.force.data();
-  Vec3* const torque = particles_.torque.data();
-  const std::uint32_t* const row = neighbours_.row.data();
-  const std::uint32_t* const partner = neighbours_.partner.data();
-  Vec3* const shear = neighbours_.shear.data();
-  std::uint8_t* const touching = neighbours_.touching.data();
-  const std::uint32_t* const record_of = entry_record_.data();
-  PairTerm* const terms = pair_terms_.data();
-  Vec3* const dashpot_force = dashpot_force_.data();
-  Vec3* const dashpot_torque = dashpot_torque_.data();
-  Vec3* const record_dashpot_force = pair_dashpot_force_.data();
-  Vec3* const record_dashpot_torque = pair_dashpot_torque_.data();
+  const auto [x, v, w, radius, mass, id, force, torque, row, partner, shear, touching, record_of, terms,
+              dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays();
   ContactObserver* const observer = observer_;
 
   // The touching entries of the region, in list order, kept without a branch (rows of a few entries

@@ -212,6 +212,22 @@ class Simulation {
     Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
   std::vector<PairTerm> pair_terms_;           ///< per record
+  /// Plain pointers to the arrays of the pair loop, so that its loops keep them in registers (no
+  /// loop of the pair phase resizes an array).
+  struct PairArrays {
+    const Vec3 *x, *v, *w;
+    const double *radius, *mass;
+    const std::uint32_t* id;
+    Vec3 *force, *torque;
+    const std::uint32_t *row, *partner;   ///< per list entry
+    Vec3* shear;                          ///< per list entry
+    std::uint8_t* touching;               ///< per list entry
+    const std::uint32_t* record_of;       ///< per list entry: its record or kNoRecord
+    PairTerm* terms;                      ///< per record
+    Vec3 *dashpot_force, *dashpot_torque; ///< per particle, viscous model only
+    Vec3 *record_dashpot_force, *record_dashpot_torque;  ///< per record, viscous ball-ball law only
+  };
+  PairArrays pair_arrays() noexcept;
   /// Per particle j: the records of its pairs with rows of earlier pair regions are
   /// cross_record_offset_[j] .. cross_record_offset_[j+1] (size n + 1).
   std::vector<std::uint32_t> cross_record_offset_;
