@@ -47,8 +47,6 @@ struct alignas(64) PairBatch {
   double stored_sum = 0, slip_sum = 0;     ///< J
   double largest_overlap_fraction = 0;     ///< (-), 0 when no lane has a positive one
 
-  bool full() const noexcept { return count == kSize; }
-
   /// The particles' arrays as plain components: component c of ball i is [3 i + c], of entry e [3 e + c].
   struct Sources {
     const std::uint32_t* row;      ///< per list entry: its row particle i
@@ -62,9 +60,10 @@ struct alignas(64) PairBatch {
     bool small_indices;            ///< 3 x (particle count) and 3 x (entry count) fit an int32
   };
 
-  /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], in one
-  /// loop without branches that the compiler vectorises (gathers, one store per SIMD lane group).
-  /// Viscous: also the effective masses.
+  /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], without
+  /// branches: eight lanes at a time by gathers where the target has AVX-512 and from.small_indices
+  /// holds (g++ does not vectorise the plain loop), else one lane at a time. Both give the same lanes
+  /// bit for bit. Viscous: also the effective masses.
   template <bool Viscous>
   void load(int lanes, const std::uint32_t* __restrict entries, const Sources& from) noexcept {
     const std::uint32_t* __restrict const rows = from.row;

@@ -3,7 +3,9 @@
 /// history, viscous and not. A brute-force cross-check of the SIMD path.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -156,5 +158,48 @@ TEST_CASE("the batched pair kernel equals the contact law contact by contact", "
     law.viscous_ratio = 0.9;
     law.allow_pulling = true;
     check_batch(law, 13);
+  }
+}
+
+TEST_CASE("the batch fill gives the same lanes with and without its gathers", "[unit][contact]") {
+  // 300 balls with random states and 1000 list entries between random pairs; the fill with
+  // small_indices (the AVX-512 gathers where the build has them) against the lane-by-lane fill.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr std::uint32_t kBalls = 300, kEntries = 1000;
+  std::vector<double> x(3 * kBalls), v(3 * kBalls), w(3 * kBalls), r(kBalls), m(kBalls), shear(3 * kEntries);
+  for (double& value : x) value = 0.1 * u(rng);
+  for (double& value : v) value = u(rng);
+  for (double& value : w) value = 50.0 * u(rng);
+  for (double& value : shear) value = 1e-5 * u(rng);
+  for (std::uint32_t i = 0; i < kBalls; ++i) r[i] = 0.0035 * (1.0 + 0.3 * u(rng)), m[i] = 0.1 * (1.5 + u(rng));
+  std::vector<std::uint32_t> row(kEntries), partner(kEntries), entries(kEntries);
+  std::uniform_int_distribution<std::uint32_t> ball(0, kBalls - 1), entry(0, kEntries - 1);
+  for (std::uint32_t e = 0; e < kEntries; ++e) row[e] = ball(rng), partner[e] = ball(rng);
+  for (std::uint32_t& e : entries) e = entry(rng);
+  PairBatch::Sources from{row.data(), partner.data(), x.data(), v.data(), w.data(), r.data(), m.data(), shear.data(), true};
+  for (int lanes : {PairBatch::kSize, 61, 8, 3}) {
+    PairBatch gathered, plain;
+    gathered.load<true>(lanes, entries.data() + 100, from);
+    PairBatch::Sources scalar = from;
+    scalar.small_indices = false;
+    plain.load<true>(lanes, entries.data() + 100, scalar);
+    INFO(lanes << " lanes");
+    REQUIRE(gathered.count == lanes);
+    REQUIRE(plain.count == lanes);
+    for (int k = 0; k < lanes; ++k) {
+      const std::uint32_t e = entries[100 + k];
+      CHECK(plain.entry[k] == e);
+      CHECK(plain.row[k] == row[e]);
+      CHECK(plain.dx[k] == x[3 * row[e]] - x[3 * partner[e]]);
+      CHECK(plain.sz[k] == shear[3 * e + 2]);
+      CHECK(gathered.row[k] == plain.row[k]);
+      CHECK(gathered.entry[k] == plain.entry[k]);
+      for (const auto member : {&PairBatch::dx, &PairBatch::dy, &PairBatch::dz, &PairBatch::ri, &PairBatch::rj,
+                                &PairBatch::vx, &PairBatch::vy, &PairBatch::vz, &PairBatch::wix, &PairBatch::wiy,
+                                &PairBatch::wiz, &PairBatch::wjx, &PairBatch::wjy, &PairBatch::wjz, &PairBatch::meff,
+                                &PairBatch::sx, &PairBatch::sy, &PairBatch::sz})
+        CHECK((gathered.*member)[k] == (plain.*member)[k]);
+    }
   }
 }
