@@ -42,7 +42,7 @@ void print_derived(const pressdem::Scene& s) {
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
   // Store, wall histories, wall clearances and candidates, neighbour entries (about 7 per ball:
-  // partner, row, shear, reverse slot, contact flag, record index, build buffer, pair-loop candidate;
+  // partner, row, shear, reverse slot, contact flag, record index, build buffer, pair-loop touching slot;
   // a quarter of them with a 48-byte record across regions), list offsets, the list of balls with
   // records, the cell grid (up to 4 cells per ball when it sorts by cells of one radius) and the
   // build's cell-ordered copy (its copies of the old pairs' histories depend on how many pairs touch,

@@ -43,7 +43,7 @@ class NeighbourList {
   /// Row i holds partners j > i: entries row_offset[i] .. row_offset[i+1].
   std::vector<std::uint32_t> row_offset{0};
   std::vector<std::uint32_t> partner;
-  /// Row particle i of each entry (for loops over the entries that do not walk row by row).
+  /// Row particle i of each entry (for the pair loop, which walks the entries, not the rows).
   std::vector<std::uint32_t> row;
   /// Tangential spring displacement of the row particle relative to the partner (m), per entry.
   std::vector<Vec3> shear;

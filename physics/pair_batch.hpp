@@ -16,6 +16,16 @@
 
 namespace pressdem {
 
+#if defined(__AVX512F__)
+/// base[index[k]] for the eight lanes k of mask, 0 in the others (which are not read). The zero
+/// source, rather than an undefined one, also keeps g++ 12 from warning.
+inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) noexcept {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), mask, index, base, 8);
+}
+/// 3 index: the first component of each lane's ball (or entry) in a plain x, y, z array.
+inline __m256i times3(__m256i index) noexcept { return _mm256_mullo_epi32(index, _mm256_set1_epi32(3)); }
+#endif
+
 /// One per thread, side by side: whole cache lines each (alignas), so that one thread's lane count
 /// and another's sums never share a line.
 struct alignas(64) PairBatch {
@@ -84,12 +94,8 @@ struct alignas(64) PairBatch {
         const __m256i jk = _mm256_i32gather_epi32(reinterpret_cast<const int*>(partners), ek, 4);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + k), ik);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(entry.data() + k), ek);
-        const __m256i three = _mm256_set1_epi32(3);
-        const __m256i i3 = _mm256_mullo_epi32(ik, three), j3 = _mm256_mullo_epi32(jk, three);
-        const __m256i e3 = _mm256_mullo_epi32(ek, three);
-        auto at = [](const double* base, __m256i index) {
-          return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
-        };
+        const __m256i i3 = times3(ik), j3 = times3(jk), e3 = times3(ek);
+        auto at = [](const double* base, __m256i index) { return gather8(base, index); };
         _mm512_storeu_pd(dx.data() + k, _mm512_sub_pd(at(x, i3), at(x, j3)));
         _mm512_storeu_pd(dy.data() + k, _mm512_sub_pd(at(x + 1, i3), at(x + 1, j3)));
         _mm512_storeu_pd(dz.data() + k, _mm512_sub_pd(at(x + 2, i3), at(x + 2, j3)));

@@ -16,8 +16,8 @@
 #endif
 
 /// The per-ball loops stream whole particle arrays and take 512-bit vectors where the target has
-/// them (g++ prefers 256 bits otherwise): measured 1 to 3 ns less integration per particle-step in
-/// the dense bed. The per-ball arithmetic is the same; the energy sums may round differently (the
+/// them (g++ prefers 256 bits otherwise): measured 1.9 to 3.3 ns less integration per particle-step
+/// in the dense bed (four alternating rounds). The per-ball arithmetic is the same; the energy sums may round differently (the
 /// main scene's regression exact tier still passes).
 #if defined(__x86_64__)
 #define PRESSDEM_WIDE_SIMD __attribute__((target("prefer-vector-width=512")))
@@ -285,7 +285,7 @@ void Simulation::index_cross_region_records() {
       }
   }
   pair_terms_.resize(offset[n]);
-  pair_candidates_.resize(nl.pair_count());
+  touching_entries_.resize(nl.pair_count());
   if (config_.particle_contact.viscous_ratio > 0.0) {
     pair_dashpot_force_.resize(offset[n]);
     pair_dashpot_torque_.resize(offset[n]);
@@ -523,7 +523,7 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       }
     }
   };
-  const double* const xs = particles_.position.front().data();
+  const double* const xs = x->data();  // the caller has entries, so balls
   std::uint32_t count = 0;
   std::uint32_t e = first;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
@@ -535,10 +535,8 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
       const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
-      const __m256i i3 = _mm256_mullo_epi32(ik, _mm256_set1_epi32(3)), j3 = _mm256_mullo_epi32(jk, _mm256_set1_epi32(3));
-      auto at = [lanes](const double* base, __m256i index) {
-        return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, index, base, 8);
-      };
+      const __m256i i3 = times3(ik), j3 = times3(jk);
+      auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
       constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
       const __m512d dx = _mm512_sub_pd(at(xs, i3), at(xs, j3));
       const __m512d dy = _mm512_sub_pd(at(xs + 1, i3), at(xs + 1, j3));
@@ -583,7 +581,8 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   // and scattered apart pairs would mispredict one).
   const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
   const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
-  std::uint32_t* const kept = pair_candidates_.data() + first;
+  if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
+  std::uint32_t* const kept = touching_entries_.data() + first;
   const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
   const std::uint32_t count = keep_touching<Viscous>(first, end, small, kept);
 
@@ -806,7 +805,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
-         held(block_loads_) + held(pair_candidates_);
+         held(block_loads_) + held(touching_entries_);
 }
 
 void Simulation::trip(const std::string& what) {

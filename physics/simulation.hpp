@@ -238,7 +238,7 @@ class Simulation {
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   /// Scratch of the pair loop, one slot per list entry: the touching entries of each pair region,
   /// in the region's own range of entries.
-  std::vector<std::uint32_t> pair_candidates_;
+  std::vector<std::uint32_t> touching_entries_;
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
