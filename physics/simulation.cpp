@@ -1,5 +1,7 @@
 #include "physics/simulation.hpp"
 
+#include "physics/flat_components.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -205,8 +207,56 @@ PRESSDEM_WIDE_SIMD void Simulation::drift_balls(std::size_t begin, std::size_t e
   const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(particles_);
   const double* const reference = Built ? neighbours_.reference_position.front().data() : nullptr;
   double potential = 0, probe = 0, moved2 = 0;
+  std::size_t first = begin;  // of the balls the plain loop below takes
+#if defined(__AVX512F__)
+  // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
+  // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
+  {
+    const flat::Triple gravity = flat::repeat(g);
+    __m512d height8 = _mm512_setzero_pd(), probe8 = _mm512_setzero_pd(), moved8 = _mm512_setzero_pd();
+    for (; first + 8 <= end; first += 8) {
+      const std::size_t i = first;
+      const std::size_t c0 = 3 * i;
+      flat::Triple x = flat::load(position + c0);
+      if constexpr (Move) {
+        const flat::Triple half_dt_inv_mass = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_mass + i)));
+        const flat::Triple half_dt_inv_inertia = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_inertia + i)));
+        const flat::Triple f = flat::load(force + c0), t = flat::load(torque + c0);
+        flat::Triple v = flat::load(velocity + c0), w = flat::load(omega + c0);
+        for (int p = 0; p < 3; ++p) {
+          v.part[p] = _mm512_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
+          w.part[p] = _mm512_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
+          x.part[p] = _mm512_fmadd_pd(_mm512_set1_pd(dt), v.part[p], x.part[p]);
+        }
+        flat::store(velocity + c0, v);
+        flat::store(omega + c0, w);
+        flat::store(position + c0, x);
+      }
+      const flat::Triple zero{{_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}};
+      flat::store(force + c0, zero);
+      flat::store(torque + c0, zero);
+      const flat::Triple m = flat::spread(_mm512_loadu_pd(mass + i));
+      for (int p = 0; p < 3; ++p) {
+        height8 = _mm512_fmadd_pd(_mm512_mul_pd(m.part[p], gravity.part[p]), x.part[p], height8);
+        probe8 = _mm512_add_pd(probe8, x.part[p]);
+      }
+      if constexpr (Built) {
+        const flat::Triple ref = flat::load(reference + c0);
+        flat::Triple d;
+        for (int p = 0; p < 3; ++p) d.part[p] = _mm512_sub_pd(x.part[p], ref.part[p]);
+        const flat::Triple dc = flat::by_component(d);
+        const __m512d d2 = _mm512_fmadd_pd(dc.part[2], dc.part[2],
+                                           _mm512_fmadd_pd(dc.part[1], dc.part[1], _mm512_mul_pd(dc.part[0], dc.part[0])));
+        moved8 = _mm512_maskz_max_pd(0xff, d2, moved8);  // as std::max: a NaN d2 is passed over
+      }
+    }
+    potential = -flat::sum(height8);
+    probe = flat::sum(probe8);
+    moved2 = flat::largest(moved8);
+  }
+#endif
 #pragma omp simd reduction(+ : potential, probe) reduction(max : moved2)
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = first; i < end; ++i) {
     double x[3], height = 0, sum = 0, d2 = 0;
     for (int c = 0; c < 3; ++c) {
       x[c] = position[3 * i + c];
@@ -508,7 +558,7 @@ Simulation::PairArrays Simulation::pair_arrays() noexcept {
 }
 
 template <bool Viscous>
-std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, bool small, std::uint32_t* kept) {
+std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small, std::uint32_t* kept) {
   const auto [x, v, w, radius, mass, id, force, torque, row, partner, shear, touching, record_of, terms,
               dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays();
   // A pair found apart that touched before has its history and record cleared.
@@ -523,7 +573,7 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       }
     }
   };
-  const double* const xs = x->data();  // the caller has entries, so balls
+  [[maybe_unused]] const double* const xs = x->data();  // the caller has entries, so balls
   std::uint32_t count = 0;
   std::uint32_t e = first;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
@@ -660,8 +710,79 @@ PRESSDEM_WIDE_SIMD void Simulation::finish_balls(std::size_t begin, std::size_t 
   const double* const dashpot_f = Model == Damping::viscous ? dashpot_force_.front().data() : nullptr;
   const double* const dashpot_t = Model == Damping::viscous ? dashpot_torque_.front().data() : nullptr;
   double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0, gravity_correction = 0;
+  std::size_t first = begin;  // of the balls the plain loop below takes
+#if defined(__AVX512F__)
+  // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
+  // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
+  {
+    const flat::Triple gravity = flat::repeat(g);
+    const __m512d zero = _mm512_setzero_pd();
+    __m512d kt = zero, kr = zero, back = zero, forward = zero, correction = zero;
+    // Local damping: -magnitude for rate > 0, +magnitude for rate < 0, 0 otherwise (also for a NaN rate).
+    auto opposing8 = [zero](__m512d magnitude, __m512d rate) {
+      const __m512d negative = _mm512_sub_pd(zero, magnitude);
+      return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(rate, zero, _CMP_GT_OQ),
+                                  _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(rate, zero, _CMP_LT_OQ), magnitude), negative);
+    };
+    for (; first + 8 <= end; first += 8) {
+      const std::size_t i = first;
+      const std::size_t c0 = 3 * i;
+      const __m512d m8 = _mm512_loadu_pd(mass + i), im8 = _mm512_loadu_pd(inv_mass + i), ii8 = _mm512_loadu_pd(inv_inertia + i);
+      const __mmask8 alone = _mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(record + i)),
+                                                     _mm256_loadu_si256(reinterpret_cast<const __m256i*>(record + i + 1)));
+      const flat::Triple weight = flat::spread(_mm512_maskz_mov_pd(alone, m8));
+      const flat::Triple m = flat::spread(m8), im = flat::spread(im8), ii = flat::spread(ii8);
+      const flat::Triple half_inertia = flat::spread(_mm512_div_pd(_mm512_set1_pd(0.5), ii8));
+      flat::Triple f = flat::load(force + c0), tq = flat::load(torque + c0);
+      flat::Triple v = flat::load(velocity + c0), w = flat::load(omega + c0);
+      for (int p = 0; p < 3; ++p) {
+        f.part[p] = _mm512_fmadd_pd(weight.part[p], gravity.part[p], f.part[p]);
+        if constexpr (Model != Damping::none) {
+          __m512d fd, md;
+          if constexpr (Model == Damping::local) {
+            const __m512d a8 = _mm512_set1_pd(alpha);
+            fd = opposing8(_mm512_mul_pd(a8, _mm512_abs_pd(f.part[p])), v.part[p]);
+            md = opposing8(_mm512_mul_pd(a8, _mm512_abs_pd(tq.part[p])), w.part[p]);
+            f.part[p] = _mm512_add_pd(f.part[p], fd);
+            tq.part[p] = _mm512_add_pd(tq.part[p], md);
+          } else {
+            fd = _mm512_loadu_pd(dashpot_f + c0 + 8 * p);
+            md = _mm512_loadu_pd(dashpot_t + c0 + 8 * p);
+          }
+          back = _mm512_fmadd_pd(fd, v.part[p], _mm512_fmadd_pd(md, w.part[p], back));
+          const __m512d v_next = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(dt), im.part[p]), f.part[p], v.part[p]);
+          const __m512d w_next = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(dt), ii.part[p]), tq.part[p], w.part[p]);
+          forward = _mm512_fmadd_pd(fd, v_next, _mm512_fmadd_pd(md, w_next, forward));
+        }
+        if constexpr (Kick) {
+          v.part[p] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(half_dt), im.part[p]), f.part[p], v.part[p]);
+          w.part[p] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(half_dt), ii.part[p]), tq.part[p], w.part[p]);
+        }
+        const __m512d a = _mm512_mul_pd(im.part[p], f.part[p]), alpha_rot = _mm512_mul_pd(ii.part[p], tq.part[p]);
+        const __m512d q = _mm512_set1_pd(quarter_dt2);
+        kt = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), m.part[p]),
+                             _mm512_fnmadd_pd(_mm512_mul_pd(q, a), a, _mm512_mul_pd(v.part[p], v.part[p])), kt);
+        kr = _mm512_fmadd_pd(half_inertia.part[p],
+                             _mm512_fnmadd_pd(_mm512_mul_pd(q, alpha_rot), alpha_rot, _mm512_mul_pd(w.part[p], w.part[p])), kr);
+        correction = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), m.part[p]), _mm512_mul_pd(a, gravity.part[p]), correction);
+      }
+      correction = _mm512_fnmadd_pd(_mm512_set1_pd(g2), m8, correction);
+      flat::store(force + c0, f);
+      flat::store(torque + c0, tq);
+      if constexpr (Kick) {
+        flat::store(velocity + c0, v);
+        flat::store(omega + c0, w);
+      }
+    }
+    kinetic_t = flat::sum(kt);
+    kinetic_r = flat::sum(kr);
+    damp_back = flat::sum(back);
+    damp_forward = flat::sum(forward);
+    gravity_correction = flat::sum(correction);
+  }
+#endif
 #pragma omp simd reduction(+ : kinetic_t, kinetic_r, damp_back, damp_forward, gravity_correction)
-  for (std::size_t i = begin; i < end; ++i) {
+  for (std::size_t i = first; i < end; ++i) {
     // A ball with records has its gravity already (gather_and_finish_as); x + 0 * y = x.
     const double weight = (record[i] == record[i + 1]) * mass[i];
     double f[3], tq[3], v[3], w[3];

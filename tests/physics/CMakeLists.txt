@@ -8,6 +8,11 @@ pressdem_add_test(physics_rolling
   LABELS physics
   LIBS pressdem_physics)
 
+pressdem_add_test(physics_ball_lanes
+  SOURCES test_ball_lanes.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+
 pressdem_add_test(physics_critical_step
   SOURCES test_critical_step.cpp
   LABELS physics
