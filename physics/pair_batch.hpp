@@ -13,6 +13,7 @@
 #endif
 
 #include "physics/contact_law.hpp"
+#include "physics/flat_components.hpp"
 
 namespace pressdem {
 
@@ -24,6 +25,34 @@ inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) 
 }
 /// 3 index: the first component of each lane's ball (or entry) in a plain x, y, z array.
 inline __m256i times3(__m256i index) noexcept { return _mm256_mullo_epi32(index, _mm256_set1_epi32(3)); }
+
+/// Eight lanes whose balls lie among five consecutive balls from `first`: their values come from
+/// plain loads of those balls and a permute, the same values as by a gather at a fraction of its
+/// cost (a gather of eight doubles costs several times two loads and a permute). A neighbour list's
+/// row balls ascend, so a batch's rows mostly qualify.
+struct NearBalls {
+  std::size_t first;  ///< the lowest ball of the lanes
+  __m512i offset;     ///< per lane: its ball - first (0 .. 4), 64-bit
+  /// Lanes ball: whether they qualify, given `balls` balls in all (the loads stay inside the arrays).
+  static bool of(__m256i ball, std::size_t balls, NearBalls& near) noexcept {
+    const std::uint32_t lowest = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(ball)));
+    if (std::size_t{lowest} + 8 > balls) return false;
+    const __m256i offset = _mm256_sub_epi32(ball, _mm256_set1_epi32(static_cast<int>(lowest)));
+    if (_mm256_cmple_epu32_mask(offset, _mm256_set1_epi32(4)) != 0xff) return false;
+    near = {lowest, _mm512_maskz_cvtepu32_epi64(0xff, offset)};
+    return true;
+  }
+  /// Component c of the lanes' balls in a plain x, y, z array.
+  __m512d component(const double* xyz, int c) const noexcept {
+    const double* window = xyz + 3 * first;  // 16 doubles: balls first .. first + 5
+    const __m512i index = _mm512_add_epi64(_mm512_add_epi64(offset, _mm512_add_epi64(offset, offset)), _mm512_set1_epi64(c));
+    return _mm512_permutex2var_pd(_mm512_loadu_pd(window), index, _mm512_loadu_pd(window + 8));
+  }
+  /// The lanes' balls' values in a per-ball array.
+  __m512d value(const double* per_ball) const noexcept {
+    return _mm512_maskz_permutexvar_pd(0xff, offset, _mm512_loadu_pd(per_ball + first));
+  }
+};
 #endif
 
 /// One per thread, side by side: whole cache lines each (alignas), so that one thread's lane count
@@ -68,6 +97,7 @@ struct alignas(64) PairBatch {
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
     bool small_indices;            ///< 3 x (particle count) and 3 x (entry count) fit an int32
+    std::size_t balls;             ///< particle count (the lengths of the per-ball arrays)
   };
 
   /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], without
@@ -94,29 +124,45 @@ struct alignas(64) PairBatch {
         const __m256i jk = _mm256_i32gather_epi32(reinterpret_cast<const int*>(partners), ek, 4);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + k), ik);
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(entry.data() + k), ek);
-        const __m256i i3 = times3(ik), j3 = times3(jk), e3 = times3(ek);
+        const __m256i i3 = times3(ik), j3 = times3(jk);
         auto at = [](const double* base, __m256i index) { return gather8(base, index); };
-        _mm512_storeu_pd(dx.data() + k, _mm512_sub_pd(at(x, i3), at(x, j3)));
-        _mm512_storeu_pd(dy.data() + k, _mm512_sub_pd(at(x + 1, i3), at(x + 1, j3)));
-        _mm512_storeu_pd(dz.data() + k, _mm512_sub_pd(at(x + 2, i3), at(x + 2, j3)));
-        _mm512_storeu_pd(ri.data() + k, at(r, ik));
+        // The row balls: from a window where they lie close together, else by gathers.
+        NearBalls near;
+        const bool rows_near = NearBalls::of(ik, from.balls, near);
+        auto row_component = [&](const double* xyz, int c) { return rows_near ? near.component(xyz, c) : at(xyz + c, i3); };
+        auto row_value = [&](const double* per_ball) { return rows_near ? near.value(per_ball) : at(per_ball, ik); };
+        _mm512_storeu_pd(dx.data() + k, _mm512_sub_pd(row_component(x, 0), at(x, j3)));
+        _mm512_storeu_pd(dy.data() + k, _mm512_sub_pd(row_component(x, 1), at(x + 1, j3)));
+        _mm512_storeu_pd(dz.data() + k, _mm512_sub_pd(row_component(x, 2), at(x + 2, j3)));
+        _mm512_storeu_pd(ri.data() + k, row_value(r));
         _mm512_storeu_pd(rj.data() + k, at(r, jk));
-        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(at(v, i3), at(v, j3)));
-        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(at(v + 1, i3), at(v + 1, j3)));
-        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(at(v + 2, i3), at(v + 2, j3)));
-        _mm512_storeu_pd(wix.data() + k, at(w, i3));
-        _mm512_storeu_pd(wiy.data() + k, at(w + 1, i3));
-        _mm512_storeu_pd(wiz.data() + k, at(w + 2, i3));
+        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(row_component(v, 0), at(v, j3)));
+        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(row_component(v, 1), at(v + 1, j3)));
+        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(row_component(v, 2), at(v + 2, j3)));
+        _mm512_storeu_pd(wix.data() + k, row_component(w, 0));
+        _mm512_storeu_pd(wiy.data() + k, row_component(w, 1));
+        _mm512_storeu_pd(wiz.data() + k, row_component(w, 2));
         _mm512_storeu_pd(wjx.data() + k, at(w, j3));
         _mm512_storeu_pd(wjy.data() + k, at(w + 1, j3));
         _mm512_storeu_pd(wjz.data() + k, at(w + 2, j3));
         if constexpr (Viscous) {
-          const __m512d mi = at(m, ik), mj = at(m, jk);
+          const __m512d mi = row_value(m), mj = at(m, jk);
           _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));
         }
-        _mm512_storeu_pd(sx.data() + k, at(hist, e3));
-        _mm512_storeu_pd(sy.data() + k, at(hist + 1, e3));
-        _mm512_storeu_pd(sz.data() + k, at(hist + 2, e3));
+        // Eight consecutive entries (all touching) have their shear in 24 consecutive doubles.
+        const std::uint32_t e0 = entries[k];
+        const __m256i consecutive = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e0)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        if (_mm256_cmpeq_epi32_mask(ek, consecutive) == 0xff) {
+          const flat::Triple s = flat::by_component(flat::load(hist + 3 * std::size_t{e0}));
+          _mm512_storeu_pd(sx.data() + k, s.part[0]);
+          _mm512_storeu_pd(sy.data() + k, s.part[1]);
+          _mm512_storeu_pd(sz.data() + k, s.part[2]);
+        } else {
+          const __m256i e3 = times3(ek);
+          _mm512_storeu_pd(sx.data() + k, at(hist, e3));
+          _mm512_storeu_pd(sy.data() + k, at(hist + 1, e3));
+          _mm512_storeu_pd(sz.data() + k, at(hist + 2, e3));
+        }
       }
 #endif
     for (; k < lanes; ++k) {

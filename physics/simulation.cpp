@@ -587,14 +587,18 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
       const __m256i i3 = times3(ik), j3 = times3(jk);
       auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
+      // The row balls from a window where they lie close together (a whole group only), else by gathers.
+      NearBalls near;
+      const bool rows_near = lanes == 0xff && NearBalls::of(ik, particles_.size(), near);
+      auto row_component = [&](int c) { return rows_near ? near.component(xs, c) : at(xs + c, i3); };
       constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
-      const __m512d dx = _mm512_sub_pd(at(xs, i3), at(xs, j3));
-      const __m512d dy = _mm512_sub_pd(at(xs + 1, i3), at(xs + 1, j3));
-      const __m512d dz = _mm512_sub_pd(at(xs + 2, i3), at(xs + 2, j3));
+      const __m512d dx = _mm512_sub_pd(row_component(0), at(xs, j3));
+      const __m512d dy = _mm512_sub_pd(row_component(1), at(xs + 1, j3));
+      const __m512d dz = _mm512_sub_pd(row_component(2), at(xs + 2, j3));
       const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
                                                      _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
-      const __m512d reach = _mm512_add_pd(at(radius, ik), at(radius, jk));
+      const __m512d reach = _mm512_add_pd(rows_near ? near.value(radius) : at(radius, ik), at(radius, jk));
       const __mmask8 touches = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
       if (lanes == 0xff)  // count <= e - first, so the eight slots stay inside the region's own
         _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept + count), _mm256_maskz_compress_epi32(touches, ek));
@@ -636,7 +640,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
   const std::uint32_t count = keep_touching<Viscous>(first, end, small, kept);
 
-  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data(), small};
+  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data(), small, n};
   for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {
     const int lanes = static_cast<int>(std::min<std::uint32_t>(PairBatch::kSize, count - start));
     batch.load<Viscous>(lanes, kept + start, sources);

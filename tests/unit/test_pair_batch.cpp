@@ -162,8 +162,13 @@ TEST_CASE("the batched pair kernel equals the contact law contact by contact", "
 }
 
 TEST_CASE("the batch fill gives the same lanes with and without its gathers", "[unit][contact]") {
-  // 300 balls with random states and 1000 list entries between random pairs; the fill with
-  // small_indices (the AVX-512 gathers where the build has them) against the lane-by-lane fill.
+  // 300 balls with random states and 1000 list entries; the fill with small_indices (the AVX-512
+  // gathers and windows where the build has them) against the lane-by-lane fill. Random pairs in a
+  // random order take the gathers; a list in row order (3.3 entries per row ball, the batches'
+  // entries consecutive) takes the row window and the consecutive shear, up to the last balls,
+  // where the window would leave the arrays and the gathers take over again.
+  const bool in_row_order = GENERATE(false, true);
+  CAPTURE(in_row_order);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   constexpr std::uint32_t kBalls = 300, kEntries = 1000;
@@ -175,20 +180,22 @@ TEST_CASE("the batch fill gives the same lanes with and without its gathers", "[
   for (std::uint32_t i = 0; i < kBalls; ++i) r[i] = 0.0035 * (1.0 + 0.3 * u(rng)), m[i] = 0.1 * (1.5 + u(rng));
   std::vector<std::uint32_t> row(kEntries), partner(kEntries), entries(kEntries);
   std::uniform_int_distribution<std::uint32_t> ball(0, kBalls - 1), entry(0, kEntries - 1);
-  for (std::uint32_t e = 0; e < kEntries; ++e) row[e] = ball(rng), partner[e] = ball(rng);
-  for (std::uint32_t& e : entries) e = entry(rng);
-  PairBatch::Sources from{row.data(), partner.data(), x.data(), v.data(), w.data(), r.data(), m.data(), shear.data(), true};
+  for (std::uint32_t e = 0; e < kEntries; ++e) row[e] = in_row_order ? e * kBalls / kEntries : ball(rng), partner[e] = ball(rng);
+  for (std::uint32_t k = 0; k < kEntries; ++k) entries[k] = in_row_order ? k : entry(rng);
+  const std::uint32_t start = GENERATE(100u, kEntries - PairBatch::kSize);  // mid-list; up to the last balls
+  CAPTURE(start);
+  PairBatch::Sources from{row.data(), partner.data(), x.data(), v.data(), w.data(), r.data(), m.data(), shear.data(), true, kBalls};
   for (int lanes : {PairBatch::kSize, 61, 8, 3}) {
     PairBatch gathered, plain;
-    gathered.load<true>(lanes, entries.data() + 100, from);
+    gathered.load<true>(lanes, entries.data() + start, from);
     PairBatch::Sources scalar = from;
     scalar.small_indices = false;
-    plain.load<true>(lanes, entries.data() + 100, scalar);
+    plain.load<true>(lanes, entries.data() + start, scalar);
     INFO(lanes << " lanes");
     REQUIRE(gathered.count == lanes);
     REQUIRE(plain.count == lanes);
     for (int k = 0; k < lanes; ++k) {
-      const std::uint32_t e = entries[100 + k];
+      const std::uint32_t e = entries[start + k];
       CHECK(plain.entry[k] == e);
       CHECK(plain.row[k] == row[e]);
       CHECK(plain.dx[k] == x[3 * row[e]] - x[3 * partner[e]]);
