@@ -42,14 +42,14 @@ void print_derived(const pressdem::Scene& s) {
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
   // Store, wall histories, wall clearances and candidates, neighbour entries (about 7 per ball:
-  // partner, row, shear, reverse slot, contact flag, record index, build buffer, pair-loop touching slot;
+  // partner, row, shear, reverse slot, contact flag, record index, build buffer;
   // a quarter of them with a 48-byte record across regions), list offsets, the list of balls with
   // records, the cell grid (up to 4 cells per ball when it sorts by cells of one radius) and the
   // build's cell-ordered copy (its copies of the old pairs' histories depend on how many pairs touch,
   // and are left out); Simulation::memory_bytes() counts a running scene exactly.
   const double walls = static_cast<double>(s.walls.size());
   const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 4 * walls + 4 +
-                                7 * (4 + 4 + 24 + 4 + 1 + 4 + 4 + 4 + 0.25 * 48) + 12 + 4 + 12 + 32 + 4 * 4;
+                                7 * (4 + 4 + 24 + 4 + 1 + 4 + 4 + 0.25 * 48) + 12 + 4 + 12 + 32 + 4 * 4;
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  particles          %zu\n", s.particles.size());
   std::printf("  total mass         %.6g kg\n", mass);

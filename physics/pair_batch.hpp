@@ -1,8 +1,9 @@
 #pragma once
-/// A batch of touching particle pairs in structure-of-arrays form. The step loop fills it with the
-/// touching entries of a few neighbour-list rows, evaluates all of them in one loop that the
-/// compiler vectorises (one SIMD lane per contact, no branches), then hands the results back in
-/// list order, so that sums come out in the same order as a contact-by-contact loop.
+/// A batch of touching particle pairs in structure-of-arrays form. The step loop's pair filter fills
+/// it with the touching entries of a few neighbour-list rows, complete() adds their balls' motion,
+/// evaluate() evaluates all of them in one loop that the compiler vectorises (one SIMD lane per
+/// contact, no branches), and the step loop books the results in list order, so that sums come out
+/// in the same order as a contact-by-contact loop.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -62,10 +63,11 @@ struct alignas(64) PairBatch {
   using Lanes = std::array<double, kSize>;
 
   int count = 0;
-  std::array<std::uint32_t, kSize> row;    ///< list row (particle i) of each lane
-  std::array<std::uint32_t, kSize> entry;  ///< list entry of each lane
+  std::array<std::uint32_t, kSize> row;      ///< list row (particle i) of each lane
+  std::array<std::uint32_t, kSize> partner;  ///< its partner (particle j)
+  std::array<std::uint32_t, kSize> entry;    ///< list entry of each lane
 
-  // Inputs, filled lane by lane.
+  // Inputs: entry .. rj from the pair filter, the rest from complete().
   Lanes dx, dy, dz;                        ///< x_i - x_j (m)
   Lanes ri, rj;                            ///< radii (m)
   Lanes vx, vy, vz;                        ///< v_i - v_j (m/s)
@@ -88,54 +90,40 @@ struct alignas(64) PairBatch {
 
   /// The particles' arrays as plain components: component c of ball i is [3 i + c], of entry e [3 e + c].
   struct Sources {
-    const std::uint32_t* row;      ///< per list entry: its row particle i
-    const std::uint32_t* partner;  ///< per list entry: its partner j
-    const double* position;        ///< m
     const double* velocity;        ///< m/s
     const double* omega;           ///< rad/s
-    const double* radius;          ///< m
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
     bool small_indices;            ///< 3 x (particle count) and 3 x (entry count) fit an int32
     std::size_t balls;             ///< particle count (the lengths of the per-ball arrays)
   };
 
-  /// Fills lanes 0 .. lanes - 1 (lanes <= kSize) with list entries entries[0 .. lanes - 1], without
-  /// branches: eight lanes at a time by gathers where the target has AVX-512 and from.small_indices
-  /// holds (g++ does not vectorise the plain loop), else one lane at a time. Both give the same lanes
-  /// bit for bit. Viscous: also the effective masses.
+  /// Completes lanes 0 .. count - 1, whose entry, row, partner, dx .. dz, ri and rj the pair filter
+  /// wrote: the velocities, spins, shear (and for Viscous the effective masses) of their balls and
+  /// entries. Without branches on the lanes: eight at a time where the target has AVX-512 and
+  /// from.small_indices holds (g++ does not vectorise the plain loop), else one at a time. Both give
+  /// the same lanes bit for bit.
   template <bool Viscous>
-  void load(int lanes, const std::uint32_t* __restrict entries, const Sources& from) noexcept {
-    const std::uint32_t* __restrict const rows = from.row;
-    const std::uint32_t* __restrict const partners = from.partner;
-    const double* __restrict const x = from.position;
+  void complete(const Sources& from) noexcept {
     const double* __restrict const v = from.velocity;
     const double* __restrict const w = from.omega;
-    const double* __restrict const r = from.radius;
     const double* __restrict const m = from.mass;
     const double* __restrict const hist = from.shear;
     int k = 0;
 #if defined(__AVX512F__)
-    // Eight lanes at a time by gathers (indices 3 i, 3 j, 3 e must fit an int32: from.small_indices).
+    // Eight lanes at a time: the row balls from a window where they lie close together, the partners
+    // by gathers (indices 3 i, 3 j, 3 e must fit an int32: from.small_indices), eight consecutive
+    // entries' shear from plain loads.
     if (from.small_indices)
-      for (; k + 8 <= lanes; k += 8) {
-        const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entries + k));
-        const __m256i ik = _mm256_i32gather_epi32(reinterpret_cast<const int*>(rows), ek, 4);
-        const __m256i jk = _mm256_i32gather_epi32(reinterpret_cast<const int*>(partners), ek, 4);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(row.data() + k), ik);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(entry.data() + k), ek);
+      for (; k + 8 <= count; k += 8) {
+        const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entry.data() + k));
+        const __m256i ik = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + k));
+        const __m256i jk = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner.data() + k));
         const __m256i i3 = times3(ik), j3 = times3(jk);
         auto at = [](const double* base, __m256i index) { return gather8(base, index); };
-        // The row balls: from a window where they lie close together, else by gathers.
         NearBalls near;
         const bool rows_near = NearBalls::of(ik, from.balls, near);
         auto row_component = [&](const double* xyz, int c) { return rows_near ? near.component(xyz, c) : at(xyz + c, i3); };
-        auto row_value = [&](const double* per_ball) { return rows_near ? near.value(per_ball) : at(per_ball, ik); };
-        _mm512_storeu_pd(dx.data() + k, _mm512_sub_pd(row_component(x, 0), at(x, j3)));
-        _mm512_storeu_pd(dy.data() + k, _mm512_sub_pd(row_component(x, 1), at(x + 1, j3)));
-        _mm512_storeu_pd(dz.data() + k, _mm512_sub_pd(row_component(x, 2), at(x + 2, j3)));
-        _mm512_storeu_pd(ri.data() + k, row_value(r));
-        _mm512_storeu_pd(rj.data() + k, at(r, jk));
         _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(row_component(v, 0), at(v, j3)));
         _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(row_component(v, 1), at(v + 1, j3)));
         _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(row_component(v, 2), at(v + 2, j3)));
@@ -146,11 +134,10 @@ struct alignas(64) PairBatch {
         _mm512_storeu_pd(wjy.data() + k, at(w + 1, j3));
         _mm512_storeu_pd(wjz.data() + k, at(w + 2, j3));
         if constexpr (Viscous) {
-          const __m512d mi = row_value(m), mj = at(m, jk);
+          const __m512d mi = rows_near ? near.value(m) : at(m, ik), mj = at(m, jk);
           _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));
         }
-        // Eight consecutive entries (all touching) have their shear in 24 consecutive doubles.
-        const std::uint32_t e0 = entries[k];
+        const std::uint32_t e0 = entry[k];
         const __m256i consecutive = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e0)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
         if (_mm256_cmpeq_epi32_mask(ek, consecutive) == 0xff) {
           const flat::Triple s = flat::by_component(flat::load(hist + 3 * std::size_t{e0}));
@@ -165,15 +152,8 @@ struct alignas(64) PairBatch {
         }
       }
 #endif
-    for (; k < lanes; ++k) {
-      const std::size_t e = entries[k], i = rows[e], j = partners[e];
-      row[k] = static_cast<std::uint32_t>(i);
-      entry[k] = static_cast<std::uint32_t>(e);
-      dx[k] = x[3 * i] - x[3 * j];
-      dy[k] = x[3 * i + 1] - x[3 * j + 1];
-      dz[k] = x[3 * i + 2] - x[3 * j + 2];
-      ri[k] = r[i];
-      rj[k] = r[j];
+    for (; k < count; ++k) {
+      const std::size_t e = entry[k], i = row[k], j = partner[k];
       vx[k] = v[3 * i] - v[3 * j];
       vy[k] = v[3 * i + 1] - v[3 * j + 1];
       vz[k] = v[3 * i + 2] - v[3 * j + 2];
@@ -188,7 +168,6 @@ struct alignas(64) PairBatch {
       sy[k] = hist[3 * e + 1];
       sz[k] = hist[3 * e + 2];
     }
-    count = lanes;
   }
 
   /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.

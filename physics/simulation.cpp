@@ -335,7 +335,6 @@ void Simulation::index_cross_region_records() {
       }
   }
   pair_terms_.resize(offset[n]);
-  touching_entries_.resize(nl.pair_count());
   if (config_.particle_contact.viscous_ratio > 0.0) {
     pair_dashpot_force_.resize(offset[n]);
     pair_dashpot_torque_.resize(offset[n]);
@@ -558,7 +557,7 @@ Simulation::PairArrays Simulation::pair_arrays() noexcept {
 }
 
 template <bool Viscous>
-std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small, std::uint32_t* kept) {
+std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small, PairBatch& batch) {
   const auto [x, v, w, radius, mass, id, force, torque, row, partner, shear, touching, record_of, terms,
               dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays();
   // A pair found apart that touched before has its history and record cleared.
@@ -573,21 +572,20 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       }
     }
   };
-  [[maybe_unused]] const double* const xs = x->data();  // the caller has entries, so balls
-  std::uint32_t count = 0;
   std::uint32_t e = first;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-  // Eight entries at a time (the last group masked): gathers, the squared distance rounded as the
-  // scalar loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), a compress of the
-  // touching ones.
-  if (small)
-    for (; e < end; e += 8) {
+  // Eight entries at a time (the last group masked): the row balls from a window where they lie
+  // close together (NearBalls), the partners by gathers, the squared distance rounded as the scalar
+  // loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), a compress of the touching ones
+  // into the batch (eight lanes stored, the ones past the count overwritten later).
+  if (small) {
+    const double* const xs = x->data();  // the caller has entries, so balls
+    for (; e < end && batch.count <= PairBatch::kSize - 8; e += 8) {
       const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
       const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
       const __m256i i3 = times3(ik), j3 = times3(jk);
       auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
-      // The row balls from a window where they lie close together (a whole group only), else by gathers.
       NearBalls near;
       const bool rows_near = lanes == 0xff && NearBalls::of(ik, particles_.size(), near);
       auto row_component = [&](int c) { return rows_near ? near.component(xs, c) : at(xs + c, i3); };
@@ -598,28 +596,52 @@ std::uint32_t Simulation::keep_touching(std::uint32_t first, std::uint32_t end, 
       const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
                                                      _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
-      const __m512d reach = _mm512_add_pd(rows_near ? near.value(radius) : at(radius, ik), at(radius, jk));
+      const __m512d ri = rows_near ? near.value(radius) : at(radius, ik), rj = at(radius, jk);
+      const __m512d reach = _mm512_add_pd(ri, rj);
       const __mmask8 touches = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-      if (lanes == 0xff)  // count <= e - first, so the eight slots stay inside the region's own
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept + count), _mm256_maskz_compress_epi32(touches, ek));
-      else
-        _mm256_mask_compressstoreu_epi32(kept + count, touches, ek);
-      count += static_cast<std::uint32_t>(std::popcount(static_cast<unsigned>(touches)));
+      const int k = batch.count;
+      auto keep32 = [touches, k](std::array<std::uint32_t, PairBatch::kSize>& lane, __m256i value) {
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(lane.data() + k), _mm256_maskz_compress_epi32(touches, value));
+      };
+      auto keep64 = [touches, k](PairBatch::Lanes& lane, __m512d value) {
+        _mm512_storeu_pd(lane.data() + k, _mm512_maskz_compress_pd(touches, value));
+      };
+      keep32(batch.entry, ek);
+      keep32(batch.row, ik);
+      keep32(batch.partner, jk);
+      keep64(batch.dx, dx);
+      keep64(batch.dy, dy);
+      keep64(batch.dz, dz);
+      keep64(batch.ri, ri);
+      keep64(batch.rj, rj);
+      batch.count += std::popcount(static_cast<unsigned>(touches));
       const __m128i was = _mm_maskz_loadu_epi8(lanes, touching + e);
       for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
+    return std::min(e, end);
+  }
 #endif
-  for (; e < end; ++e) {
+  // One entry at a time, each written to the next lane and counted only if it touches (no branch:
+  // rows of a few entries and scattered apart pairs would mispredict one).
+  for (; e < end && batch.count < PairBatch::kSize; ++e) {
     const std::uint32_t i = row[e], j = partner[e];
     const double reach = radius[i] + radius[j];
-    const bool touches = (x[i] - x[j]).squaredNorm() < reach * reach;
-    kept[count] = e;
-    count += touches;
+    const Vec3 d = x[i] - x[j];
+    const bool touches = d.squaredNorm() < reach * reach;
+    const int k = batch.count;
+    batch.entry[k] = e;
+    batch.row[k] = i;
+    batch.partner[k] = j;
+    batch.dx[k] = d.x();
+    batch.dy[k] = d.y();
+    batch.dz[k] = d.z();
+    batch.ri[k] = radius[i];
+    batch.rj[k] = radius[j];
+    batch.count += touches;
     if (!touches & (touching[e] != 0)) end_contact(e);
   }
-
-  return count;
+  return e;
 }
 
 template <bool Viscous, bool Observed>
@@ -631,19 +653,18 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
               dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays();
   ContactObserver* const observer = observer_;
 
-  // The touching entries of the region, in list order, kept without a branch (rows of a few entries
-  // and scattered apart pairs would mispredict one).
+  // Batch after batch of the region's touching entries, in list order.
   const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
   const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
-  std::uint32_t* const kept = touching_entries_.data() + first;
   const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
-  const std::uint32_t count = keep_touching<Viscous>(first, end, small, kept);
-
-  const PairBatch::Sources sources{row, partner, x->data(), v->data(), w->data(), radius, mass, shear->data(), small, n};
-  for (std::uint32_t start = 0; start < count; start += PairBatch::kSize) {
-    const int lanes = static_cast<int>(std::min<std::uint32_t>(PairBatch::kSize, count - start));
-    batch.load<Viscous>(lanes, kept + start, sources);
+  const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
+  for (std::uint32_t e = first; e < end;) {
+    batch.count = 0;
+    e = take_touching<Viscous>(e, end, small, batch);
+    const int lanes = batch.count;
+    if (lanes == 0) continue;
+    batch.complete<Viscous>(sources);
     batch.evaluate<Viscous>(law, dt);
     s.spring += batch.stored_sum;
     s.slip += batch.slip_sum;
@@ -652,14 +673,14 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
       while (k + 1 < lanes && batch.overlap_fraction[k] != batch.largest_overlap_fraction) ++k;
       s.overlap = batch.largest_overlap_fraction;
       s.overlap_a = id[batch.row[k]];
-      s.overlap_b = id[partner[batch.entry[k]]];
+      s.overlap_b = id[batch.partner[k]];
       s.overlap_wall = -1;
     }
     // Books the lanes in list order: the row's share onto its own force and torque, the partner's
     // share onto the partner when it lies in this region, else into the entry's record (summed in
     // the gather).
     for (int k = 0; k < lanes; ++k) {
-      const std::uint32_t i = batch.row[k], e = batch.entry[k], j = partner[e];
+      const std::uint32_t i = batch.row[k], e = batch.entry[k], j = batch.partner[k];
       shear[e] = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
       touching[e] = 1;
       const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
@@ -930,7 +951,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
-         held(block_loads_) + held(touching_entries_);
+         held(block_loads_);
 }
 
 void Simulation::trip(const std::string& what) {

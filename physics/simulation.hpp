@@ -166,11 +166,13 @@ class Simulation {
   /// Observed: tell the observer of every touching pair.
   template <bool Viscous, bool Observed>
   void compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s);
-  /// Writes the list entries first .. end - 1 that touch into kept[0 ..], in list order, and returns
-  /// their count; clears the history and record of the entries that touched and are now apart.
-  /// small: 3 x (particle count) and 3 x (entry count) fit an int32 (the AVX-512 gathers' indices).
+  /// The pair filter: appends the list entries from `first` on that touch to batch (entry, row,
+  /// partner, dx .. dz, ri, rj), in list order, until the batch has no room for eight more or the
+  /// entries end at `end`, and returns the first entry not looked at; clears the history and record
+  /// of the entries that touched and are now apart. small: 3 x (particle count) and 3 x (entry
+  /// count) fit an int32 (the AVX-512 gathers' indices).
   template <bool Viscous>
-  std::uint32_t keep_touching(std::uint32_t first, std::uint32_t end, bool small, std::uint32_t* kept);
+  std::uint32_t take_touching(std::uint32_t first, std::uint32_t end, bool small, PairBatch& batch);
   enum class Damping { none, local, viscous };
   void gather_and_finish(bool kick);
   template <Damping Model>
@@ -236,9 +238,6 @@ class Simulation {
   std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
-  /// Scratch of the pair loop, one slot per list entry: the touching entries of each pair region,
-  /// in the region's own range of entries.
-  std::vector<std::uint32_t> touching_entries_;
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls

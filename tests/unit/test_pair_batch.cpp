@@ -161,10 +161,10 @@ TEST_CASE("the batched pair kernel equals the contact law contact by contact", "
   }
 }
 
-TEST_CASE("the batch fill gives the same lanes with and without its gathers", "[unit][contact]") {
-  // 300 balls with random states and 1000 list entries; the fill with small_indices (the AVX-512
-  // gathers and windows where the build has them) against the lane-by-lane fill. Random pairs in a
-  // random order take the gathers; a list in row order (3.3 entries per row ball, the batches'
+TEST_CASE("the batch completion gives the same lanes with and without its gathers", "[unit][contact]") {
+  // 300 balls with random states and 1000 list entries; complete() with small_indices (the AVX-512
+  // gathers and windows where the build has them) against the lane-by-lane completion. Random pairs
+  // in a random order take the gathers; a list in row order (3.3 entries per row ball, the batches'
   // entries consecutive) takes the row window and the consecutive shear, up to the last balls,
   // where the window would leave the arrays and the gathers take over again.
   const bool in_row_order = GENERATE(false, true);
@@ -172,38 +172,39 @@ TEST_CASE("the batch fill gives the same lanes with and without its gathers", "[
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   constexpr std::uint32_t kBalls = 300, kEntries = 1000;
-  std::vector<double> x(3 * kBalls), v(3 * kBalls), w(3 * kBalls), r(kBalls), m(kBalls), shear(3 * kEntries);
-  for (double& value : x) value = 0.1 * u(rng);
+  std::vector<double> v(3 * kBalls), w(3 * kBalls), m(kBalls), shear(3 * kEntries);
   for (double& value : v) value = u(rng);
   for (double& value : w) value = 50.0 * u(rng);
   for (double& value : shear) value = 1e-5 * u(rng);
-  for (std::uint32_t i = 0; i < kBalls; ++i) r[i] = 0.0035 * (1.0 + 0.3 * u(rng)), m[i] = 0.1 * (1.5 + u(rng));
+  for (double& value : m) value = 0.1 * (1.5 + u(rng));
   std::vector<std::uint32_t> row(kEntries), partner(kEntries), entries(kEntries);
   std::uniform_int_distribution<std::uint32_t> ball(0, kBalls - 1), entry(0, kEntries - 1);
   for (std::uint32_t e = 0; e < kEntries; ++e) row[e] = in_row_order ? e * kBalls / kEntries : ball(rng), partner[e] = ball(rng);
   for (std::uint32_t k = 0; k < kEntries; ++k) entries[k] = in_row_order ? k : entry(rng);
   const std::uint32_t start = GENERATE(100u, kEntries - PairBatch::kSize);  // mid-list; up to the last balls
   CAPTURE(start);
-  PairBatch::Sources from{row.data(), partner.data(), x.data(), v.data(), w.data(), r.data(), m.data(), shear.data(), true, kBalls};
+  const PairBatch::Sources from{v.data(), w.data(), m.data(), shear.data(), true, kBalls};
   for (int lanes : {PairBatch::kSize, 61, 8, 3}) {
     PairBatch gathered, plain;
-    gathered.load<true>(lanes, entries.data() + start, from);
+    for (PairBatch* batch : {&gathered, &plain}) {
+      batch->count = lanes;
+      for (int k = 0; k < lanes; ++k) {
+        const std::uint32_t e = entries[start + k];
+        batch->entry[k] = e, batch->row[k] = row[e], batch->partner[k] = partner[e];
+      }
+    }
+    gathered.complete<true>(from);
     PairBatch::Sources scalar = from;
     scalar.small_indices = false;
-    plain.load<true>(lanes, entries.data() + start, scalar);
+    plain.complete<true>(scalar);
     INFO(lanes << " lanes");
-    REQUIRE(gathered.count == lanes);
-    REQUIRE(plain.count == lanes);
     for (int k = 0; k < lanes; ++k) {
-      const std::uint32_t e = entries[start + k];
-      CHECK(plain.entry[k] == e);
-      CHECK(plain.row[k] == row[e]);
-      CHECK(plain.dx[k] == x[3 * row[e]] - x[3 * partner[e]]);
+      const std::uint32_t e = entries[start + k], i = row[e], j = partner[e];
+      CHECK(plain.vx[k] == v[3 * i] - v[3 * j]);
+      CHECK(plain.wjy[k] == w[3 * j + 1]);
+      CHECK(plain.meff[k] == m[i] * m[j] / (m[i] + m[j]));
       CHECK(plain.sz[k] == shear[3 * e + 2]);
-      CHECK(gathered.row[k] == plain.row[k]);
-      CHECK(gathered.entry[k] == plain.entry[k]);
-      for (const auto member : {&PairBatch::dx, &PairBatch::dy, &PairBatch::dz, &PairBatch::ri, &PairBatch::rj,
-                                &PairBatch::vx, &PairBatch::vy, &PairBatch::vz, &PairBatch::wix, &PairBatch::wiy,
+      for (const auto member : {&PairBatch::vx, &PairBatch::vy, &PairBatch::vz, &PairBatch::wix, &PairBatch::wiy,
                                 &PairBatch::wiz, &PairBatch::wjx, &PairBatch::wjy, &PairBatch::wjz, &PairBatch::meff,
                                 &PairBatch::sx, &PairBatch::sy, &PairBatch::sz})
         CHECK((gathered.*member)[k] == (plain.*member)[k]);
