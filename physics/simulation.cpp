@@ -412,15 +412,61 @@ void Simulation::compute_wall_contacts() {
   if (observer) observer->begin_step(static_cast<int>(std::max(blocks, kPairRegions)));
   freeze_wall_poses();
 
+  if (wall_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    wall_batches_.resize(omp_get_max_threads());
+  const bool viscous_law = law.viscous_ratio > 0.0;
+
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < blocks; ++b) {
     const int lane = static_cast<int>(b);
     BlockSums s;
     WallLoad* block_loads = loads.data() + b * nw;
+    WallBatch& batch = wall_batches_[omp_get_thread_num()];
+    // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
+    // left at zero), the walls' loads and the block's sums.
+    auto book = [&] {
+      if (viscous_law) batch.evaluate<true>(law, dt);
+      else batch.evaluate<false>(law, dt);
+      for (int k = 0; k < batch.count; ++k) {
+        const std::uint32_t i = batch.ball[k];
+        const int w = batch.wall[k];
+        if (batch.slot[k] >= 0) p.wall_history[i][batch.slot[k]].shear = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
+        const Vec3 force(batch.fx[k], batch.fy[k], batch.fz[k]);
+        const Vec3 nrm(batch.nx[k], batch.ny[k], batch.nz[k]);
+        const Vec3 point(batch.px[k], batch.py[k], batch.pz[k]);
+        const Vec3 wall_velocity(batch.wvx[k], batch.wvy[k], batch.wvz[k]);
+        const double arm = batch.arm[k], overlap = batch.overlap[k], r = p.radius[i];
+        p.force[i] += force;
+        p.torque[i] += (-arm * nrm).cross(force);
+        WallLoad& load = block_loads[w];
+        load.force -= force;
+        load.torque += (point - poses_[w].offset).cross(-force);
+        load.normal_force += batch.normal_force[k];
+        load.power += force.dot(wall_velocity);
+        ++load.contacts;
+        s.spring += batch.stored[k];
+        s.slip += batch.slip[k];
+        if (viscous) {
+          const Vec3 fd = viscous_law ? Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]) : Vec3(Vec3::Zero());
+          dashpot_force_[i] += fd;
+          dashpot_torque_[i] += (-arm * nrm).cross(fd);
+          s.wall_dashpot_power += fd.dot(wall_velocity);
+        }
+        if (overlap / r > s.overlap) {
+          s.overlap = overlap / r;
+          s.overlap_a = p.id[i];
+          s.overlap_b = UINT32_MAX;
+          s.overlap_wall = w;
+        }
+        if (observer)
+          observer->on_wall(lane, {i, w, batch.feature[k], point, nrm, batch.normal_force[k], batch.slip[k]});
+      }
+      batch.count = 0;
+    };
+    batch.count = 0;
     // Only balls with wall candidates: the others keep the zero force that the kick left them.
     for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
       const std::uint32_t i = wall_balls_[c];
-      Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fd = Vec3::Zero(), td = Vec3::Zero();
       std::uint32_t mask = wall_candidates_[i];
       WallHistory& history = p.wall_history[i];
       unsigned touched = 0;
@@ -437,43 +483,24 @@ void Simulation::compute_wall_contacts() {
             if (history[k].key == key) slot = k;
             else if (history[k].key < 0 && free_slot < 0 && !(touched & (1u << k))) free_slot = k;
           }
-          Vec3 spare = Vec3::Zero();
           if (slot < 0 && free_slot >= 0) {
             slot = free_slot;
             history[slot].key = key;
             history[slot].shear.setZero();
           }
-          Vec3& shear = slot >= 0 ? history[slot].shear : spare;
-          if (slot >= 0) touched |= 1u << slot;
+          if (slot >= 0) {
+            // A second point of the same face (a curved wall may give two) continues the history the
+            // first one leaves: book the first before reading it.
+            if (touched & (1u << slot)) book();
+            touched |= 1u << slot;
+          }
           const Vec3& nrm = sp.normal;
           const double arm = r - 0.5 * overlap;
           const Vec3 wall_velocity = pose.velocity_at(sp.point);
           const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
-          const ContactResult res = law.evaluate({nrm, overlap, vrel, p.mass[i]}, shear, dt);
-          f += res.force;
-          tq += (-arm * nrm).cross(res.force);
-          WallLoad& load = block_loads[w];
-          load.force -= res.force;
-          load.torque += (sp.point - pose.offset).cross(-res.force);
-          load.normal_force += res.normal_force;
-          load.power += res.force.dot(wall_velocity);
-          ++load.contacts;
-          s.spring += res.stored_energy;
-          s.slip += res.slip_energy;
-          if (viscous) {
-            fd += res.dashpot_force;
-            td += (-arm * nrm).cross(res.dashpot_force);
-            s.wall_dashpot_power += res.dashpot_force.dot(wall_velocity);
-          }
-          if (overlap / r > s.overlap) {
-            s.overlap = overlap / r;
-            s.overlap_a = p.id[i];
-            s.overlap_b = UINT32_MAX;
-            s.overlap_wall = w;
-          }
-          if (observer)
-            observer->on_wall(lane, {i, w, sp.feature, sp.point, nrm,
-                                        res.normal_force, res.slip_energy});
+          batch.append(i, w, slot, sp.feature, nrm, overlap, vrel, p.mass[i],
+                       slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity);
+          if (batch.count == WallBatch::kSize) book();
         });
       }
       // A ball without candidates had its histories cleared when its mask emptied.
@@ -482,13 +509,8 @@ void Simulation::compute_wall_contacts() {
           history[k].key = -1;
           history[k].shear.setZero();
         }
-      p.force[i] = f;
-      p.torque[i] = tq;
-      if (viscous) {
-        dashpot_force_[i] = fd;
-        dashpot_torque_[i] = td;
-      }
     }
+    book();
     sums[b] = s;
   }
 
@@ -947,7 +969,7 @@ void Simulation::gather_and_finish_as(bool kick) {
 
 std::size_t Simulation::memory_bytes() const noexcept {
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) +
+  return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) + held(wall_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +

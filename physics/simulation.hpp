@@ -21,6 +21,7 @@
 #include "physics/contact_observer.hpp"
 #include "physics/energy_ledger.hpp"
 #include "physics/pair_batch.hpp"
+#include "physics/wall_batch.hpp"
 #include "physics/simulation_config.hpp"
 
 namespace pressdem {
@@ -238,6 +239,7 @@ class Simulation {
   std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
+  std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
   std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls

@@ -22,3 +22,8 @@ pressdem_add_test(unit_pair_batch
   SOURCES test_pair_batch.cpp
   LABELS unit
   LIBS pressdem_physics)
+
+pressdem_add_test(unit_wall_batch
+  SOURCES test_wall_batch.cpp
+  LABELS unit
+  LIBS pressdem_physics)

@@ -1,0 +1,72 @@
+#pragma once
+/// A batch of ball-wall contacts in structure-of-arrays form. The wall loop finds each contact (the
+/// wall's closest point, the history slot, the relative velocity) and appends it; evaluate() runs the
+/// contact law on all lanes in one loop that the compiler vectorises; the wall loop then books the
+/// lanes in the order they were appended, so that every sum keeps its order.
+#include <array>
+#include <cstdint>
+
+#include "physics/contact_law.hpp"
+
+namespace pressdem {
+
+/// One per thread, side by side: whole cache lines each (alignas).
+struct alignas(64) WallBatch {
+  static constexpr int kSize = 64;
+  using Lanes = std::array<double, kSize>;
+
+  int count = 0;
+  std::array<std::uint32_t, kSize> ball;  ///< particle of each lane
+  std::array<std::int32_t, kSize> wall;   ///< its wall
+  std::array<std::int32_t, kSize> slot;   ///< its wall history slot, -1: none free (the shear is dropped)
+  std::array<std::int32_t, kSize> feature;///< the wall's face (SurfacePoint::feature)
+
+  // Inputs, appended lane by lane (ContactLane's meaning and units).
+  Lanes nx, ny, nz;        ///< unit normal, from the wall towards the ball
+  Lanes overlap;           ///< m
+  Lanes vx, vy, vz;        ///< velocity of the ball's contact point relative to the wall's (m/s)
+  Lanes mass;              ///< the ball's (kg), read by the viscous law only
+  Lanes sx, sy, sz;        ///< shear (m): history in, updated out
+  Lanes arm;               ///< ball centre to contact point (m)
+  Lanes px, py, pz;        ///< contact point on the wall (m, world)
+  Lanes wvx, wvy, wvz;     ///< the wall's velocity there (m/s)
+
+  // Outputs of evaluate().
+  Lanes fx, fy, fz;        ///< force on the ball (N); the wall gets -f
+  Lanes dfx, dfy, dfz;     ///< its dashpot part (N), viscous law only
+  Lanes normal_force, slip, stored;  ///< N, J (slip work of the step), J (spring energy)
+
+  /// Appends one contact. shear: the history (m), or zero for a new one.
+  void append(std::uint32_t i, int w, int history_slot, int face, const Vec3& normal, double depth,
+              const Vec3& relative_velocity, double ball_mass, const Vec3& shear, double lever, const Vec3& point,
+              const Vec3& wall_velocity) noexcept {
+    const int k = count++;
+    ball[k] = i, wall[k] = w, slot[k] = history_slot, feature[k] = face;
+    nx[k] = normal.x(), ny[k] = normal.y(), nz[k] = normal.z();
+    overlap[k] = depth;
+    vx[k] = relative_velocity.x(), vy[k] = relative_velocity.y(), vz[k] = relative_velocity.z();
+    mass[k] = ball_mass;
+    sx[k] = shear.x(), sy[k] = shear.y(), sz[k] = shear.z();
+    arm[k] = lever;
+    px[k] = point.x(), py[k] = point.y(), pz[k] = point.z();
+    wvx[k] = wall_velocity.x(), wvy[k] = wall_velocity.y(), wvz[k] = wall_velocity.z();
+  }
+
+  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.
+  template <bool ViscousLaw>
+  void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
+    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loop vectorises
+    for (int k = 0; k < count; ++k) {
+      ContactLane c{nx[k], ny[k], nz[k], overlap[k], vx[k], vy[k], vz[k], mass[k], sx[k], sy[k], sz[k]};
+      law.apply<ViscousLaw>(c, dt);
+      sx[k] = c.sx, sy[k] = c.sy, sz[k] = c.sz;
+      fx[k] = c.fx, fy[k] = c.fy, fz[k] = c.fz;
+      if constexpr (ViscousLaw) dfx[k] = c.dx, dfy[k] = c.dy, dfz[k] = c.dz;
+      normal_force[k] = c.normal_force;
+      slip[k] = c.slip_energy;
+      stored[k] = c.stored_energy;
+    }
+  }
+};
+
+}  // namespace pressdem
