@@ -27,6 +27,24 @@ inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) 
 /// 3 index: the first component of each lane's ball (or entry) in a plain x, y, z array.
 inline __m256i times3(__m256i index) noexcept { return _mm256_mullo_epi32(index, _mm256_set1_epi32(3)); }
 
+/// The x, y and z of eight balls (any indices `ball`, all valid) in a plain x, y, z array, one vector
+/// each: a masked load of each ball's three components and a transpose, the same values as three
+/// gathers at less than half their cost.
+inline flat::Triple xyz_of(const double* xyz, __m256i ball) noexcept {
+  alignas(32) std::uint32_t index[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(index), ball);
+  auto two = [&](int k) {  // balls k and k + 1: x y z 0 x y z 0
+    return _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x7, xyz + 3 * std::size_t{index[k]}), 0xf0,
+                                       _mm256_maskz_loadu_pd(0x7, xyz + 3 * std::size_t{index[k + 1]}));
+  };
+  const __m512d b01 = two(0), b23 = two(2), b45 = two(4), b67 = two(6);
+  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), z = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+  const __m512d xy03 = _mm512_permutex2var_pd(b01, xy, b23), xy47 = _mm512_permutex2var_pd(b45, xy, b67);
+  const __m512d z03 = _mm512_permutex2var_pd(b01, z, b23), z47 = _mm512_permutex2var_pd(b45, z, b67);
+  return {{_mm512_maskz_shuffle_f64x2(0xff, xy03, xy47, 0x44), _mm512_maskz_shuffle_f64x2(0xff, xy03, xy47, 0xee),
+           _mm512_maskz_shuffle_f64x2(0xff, z03, z47, 0x44)}};
+}
+
 /// Eight lanes whose balls lie among five consecutive balls from `first`: their values come from
 /// plain loads of those balls and a permute, the same values as by a gather at a fraction of its
 /// cost (a gather of eight doubles costs several times two loads and a permute). A neighbour list's
@@ -119,20 +137,21 @@ struct alignas(64) PairBatch {
         const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entry.data() + k));
         const __m256i ik = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + k));
         const __m256i jk = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner.data() + k));
-        const __m256i i3 = times3(ik), j3 = times3(jk);
+        const __m256i i3 = times3(ik);
         auto at = [](const double* base, __m256i index) { return gather8(base, index); };
         NearBalls near;
         const bool rows_near = NearBalls::of(ik, from.balls, near);
         auto row_component = [&](const double* xyz, int c) { return rows_near ? near.component(xyz, c) : at(xyz + c, i3); };
-        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(row_component(v, 0), at(v, j3)));
-        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(row_component(v, 1), at(v + 1, j3)));
-        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(row_component(v, 2), at(v + 2, j3)));
+        const flat::Triple vj = xyz_of(v, jk), wj = xyz_of(w, jk);
+        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(row_component(v, 0), vj.part[0]));
+        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(row_component(v, 1), vj.part[1]));
+        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(row_component(v, 2), vj.part[2]));
         _mm512_storeu_pd(wix.data() + k, row_component(w, 0));
         _mm512_storeu_pd(wiy.data() + k, row_component(w, 1));
         _mm512_storeu_pd(wiz.data() + k, row_component(w, 2));
-        _mm512_storeu_pd(wjx.data() + k, at(w, j3));
-        _mm512_storeu_pd(wjy.data() + k, at(w + 1, j3));
-        _mm512_storeu_pd(wjz.data() + k, at(w + 2, j3));
+        _mm512_storeu_pd(wjx.data() + k, wj.part[0]);
+        _mm512_storeu_pd(wjy.data() + k, wj.part[1]);
+        _mm512_storeu_pd(wjz.data() + k, wj.part[2]);
         if constexpr (Viscous) {
           const __m512d mi = rows_near ? near.value(m) : at(m, ik), mj = at(m, jk);
           _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));

@@ -606,15 +606,16 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
       const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
-      const __m256i i3 = times3(ik), j3 = times3(jk);
+      const __m256i i3 = times3(ik);
       auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
       NearBalls near;
       const bool rows_near = lanes == 0xff && NearBalls::of(ik, particles_.size(), near);
       auto row_component = [&](int c) { return rows_near ? near.component(xs, c) : at(xs + c, i3); };
       constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
-      const __m512d dx = _mm512_sub_pd(row_component(0), at(xs, j3));
-      const __m512d dy = _mm512_sub_pd(row_component(1), at(xs + 1, j3));
-      const __m512d dz = _mm512_sub_pd(row_component(2), at(xs + 2, j3));
+      const flat::Triple xj = xyz_of(xs, jk);  // masked lanes: ball 0, not used
+      const __m512d dx = _mm512_sub_pd(row_component(0), xj.part[0]);
+      const __m512d dy = _mm512_sub_pd(row_component(1), xj.part[1]);
+      const __m512d dz = _mm512_sub_pd(row_component(2), xj.part[2]);
       const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
                                                      _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
