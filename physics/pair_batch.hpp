@@ -24,8 +24,6 @@ namespace pressdem {
 inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) noexcept {
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), mask, index, base, 8);
 }
-/// 3 index: the first component of each lane's ball (or entry) in a plain x, y, z array.
-inline __m256i times3(__m256i index) noexcept { return _mm256_mullo_epi32(index, _mm256_set1_epi32(3)); }
 
 /// The x, y and z of eight balls (any indices `ball`, all valid) in a plain x, y, z array, one vector
 /// each: a masked load of each ball's three components and a transpose, the same values as three
@@ -67,6 +65,8 @@ struct NearBalls {
     const __m512i index = _mm512_add_epi64(_mm512_add_epi64(offset, _mm512_add_epi64(offset, offset)), _mm512_set1_epi64(c));
     return _mm512_permutex2var_pd(_mm512_loadu_pd(window), index, _mm512_loadu_pd(window + 8));
   }
+  /// The x, y and z of the lanes' balls in a plain x, y, z array.
+  flat::Triple xyz(const double* xyz) const noexcept { return {{component(xyz, 0), component(xyz, 1), component(xyz, 2)}}; }
   /// The lanes' balls' values in a per-ball array.
   __m512d value(const double* per_ball) const noexcept {
     return _mm512_maskz_permutexvar_pd(0xff, offset, _mm512_loadu_pd(per_ball + first));
@@ -112,7 +112,7 @@ struct alignas(64) PairBatch {
     const double* omega;           ///< rad/s
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
-    bool small_indices;            ///< 3 x (particle count) and 3 x (entry count) fit an int32
+    bool small_indices;            ///< the particle and entry counts fit an int32 (the gathers' indices)
     std::size_t balls;             ///< particle count (the lengths of the per-ball arrays)
   };
 
@@ -129,46 +129,39 @@ struct alignas(64) PairBatch {
     const double* __restrict const hist = from.shear;
     int k = 0;
 #if defined(__AVX512F__)
-    // Eight lanes at a time: the row balls from a window where they lie close together, the partners
-    // by gathers (indices 3 i, 3 j, 3 e must fit an int32: from.small_indices), eight consecutive
-    // entries' shear from plain loads.
+    // Eight lanes at a time (from.small_indices: the gathers' indices fit an int32): the row balls
+    // from a window where they lie close together, the other balls' and the entries' x, y, z by
+    // xyz_of, eight consecutive entries' shear from plain loads.
     if (from.small_indices)
       for (; k + 8 <= count; k += 8) {
         const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entry.data() + k));
         const __m256i ik = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + k));
         const __m256i jk = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner.data() + k));
-        const __m256i i3 = times3(ik);
-        auto at = [](const double* base, __m256i index) { return gather8(base, index); };
         NearBalls near;
         const bool rows_near = NearBalls::of(ik, from.balls, near);
-        auto row_component = [&](const double* xyz, int c) { return rows_near ? near.component(xyz, c) : at(xyz + c, i3); };
+        const flat::Triple vi = rows_near ? near.xyz(v) : xyz_of(v, ik), wi = rows_near ? near.xyz(w) : xyz_of(w, ik);
         const flat::Triple vj = xyz_of(v, jk), wj = xyz_of(w, jk);
-        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(row_component(v, 0), vj.part[0]));
-        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(row_component(v, 1), vj.part[1]));
-        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(row_component(v, 2), vj.part[2]));
-        _mm512_storeu_pd(wix.data() + k, row_component(w, 0));
-        _mm512_storeu_pd(wiy.data() + k, row_component(w, 1));
-        _mm512_storeu_pd(wiz.data() + k, row_component(w, 2));
+        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(vi.part[0], vj.part[0]));
+        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(vi.part[1], vj.part[1]));
+        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(vi.part[2], vj.part[2]));
+        _mm512_storeu_pd(wix.data() + k, wi.part[0]);
+        _mm512_storeu_pd(wiy.data() + k, wi.part[1]);
+        _mm512_storeu_pd(wiz.data() + k, wi.part[2]);
         _mm512_storeu_pd(wjx.data() + k, wj.part[0]);
         _mm512_storeu_pd(wjy.data() + k, wj.part[1]);
         _mm512_storeu_pd(wjz.data() + k, wj.part[2]);
         if constexpr (Viscous) {
-          const __m512d mi = rows_near ? near.value(m) : at(m, ik), mj = at(m, jk);
+          const __m512d mi = rows_near ? near.value(m) : gather8(m, ik), mj = gather8(m, jk);
           _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));
         }
         const std::uint32_t e0 = entry[k];
         const __m256i consecutive = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e0)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-        if (_mm256_cmpeq_epi32_mask(ek, consecutive) == 0xff) {
-          const flat::Triple s = flat::by_component(flat::load(hist + 3 * std::size_t{e0}));
-          _mm512_storeu_pd(sx.data() + k, s.part[0]);
-          _mm512_storeu_pd(sy.data() + k, s.part[1]);
-          _mm512_storeu_pd(sz.data() + k, s.part[2]);
-        } else {
-          const __m256i e3 = times3(ek);
-          _mm512_storeu_pd(sx.data() + k, at(hist, e3));
-          _mm512_storeu_pd(sy.data() + k, at(hist + 1, e3));
-          _mm512_storeu_pd(sz.data() + k, at(hist + 2, e3));
-        }
+        const flat::Triple s = _mm256_cmpeq_epi32_mask(ek, consecutive) == 0xff
+                                   ? flat::by_component(flat::load(hist + 3 * std::size_t{e0}))
+                                   : xyz_of(hist, ek);
+        _mm512_storeu_pd(sx.data() + k, s.part[0]);
+        _mm512_storeu_pd(sy.data() + k, s.part[1]);
+        _mm512_storeu_pd(sz.data() + k, s.part[2]);
       }
 #endif
     for (; k < count; ++k) {

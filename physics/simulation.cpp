@@ -597,25 +597,24 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
   std::uint32_t e = first;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
   // Eight entries at a time (the last group masked): the row balls from a window where they lie
-  // close together (NearBalls), the partners by gathers, the squared distance rounded as the scalar
-  // loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), a compress of the touching ones
-  // into the batch (eight lanes stored, the ones past the count overwritten later).
+  // close together (NearBalls), the other balls' positions by xyz_of and radii by gathers, the
+  // squared distance rounded as the scalar loop below rounds it ((dx^2 + dy^2) + dz^2, the last term
+  // fused), a compress of the touching ones into the batch (eight lanes stored, the ones past the
+  // count overwritten later).
   if (small) {
     const double* const xs = x->data();  // the caller has entries, so balls
     for (; e < end && batch.count <= PairBatch::kSize - 8; e += 8) {
       const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
       const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
       const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
-      const __m256i i3 = times3(ik);
       auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
       NearBalls near;
       const bool rows_near = lanes == 0xff && NearBalls::of(ik, particles_.size(), near);
-      auto row_component = [&](int c) { return rows_near ? near.component(xs, c) : at(xs + c, i3); };
       constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
-      const flat::Triple xj = xyz_of(xs, jk);  // masked lanes: ball 0, not used
-      const __m512d dx = _mm512_sub_pd(row_component(0), xj.part[0]);
-      const __m512d dy = _mm512_sub_pd(row_component(1), xj.part[1]);
-      const __m512d dz = _mm512_sub_pd(row_component(2), xj.part[2]);
+      const flat::Triple xi = rows_near ? near.xyz(xs) : xyz_of(xs, ik), xj = xyz_of(xs, jk);  // masked lanes: ball 0
+      const __m512d dx = _mm512_sub_pd(xi.part[0], xj.part[0]);
+      const __m512d dy = _mm512_sub_pd(xi.part[1], xj.part[1]);
+      const __m512d dz = _mm512_sub_pd(xi.part[2], xj.part[2]);
       const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
                                                      _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
@@ -680,7 +679,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
   const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
-  const bool small = 3 * std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
+  const bool small = std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
   for (std::uint32_t e = first; e < end;) {
     batch.count = 0;
