@@ -95,7 +95,8 @@ void stream_triad(benchmark::State& state) {
 BENCHMARK(stream_triad)->Arg(6)->Arg(300)->Threads(1)->Threads(2)->UseRealTime();
 
 /// The same contacts through LinearContactLaw::evaluate one at a time (kinematics as the batch
-/// derives them), the form the wall loop calls.
+/// derives them): against pair_batch_law, what batching gains (the wall loop batched its contacts
+/// too on 2026-12-16, physics/wall_batch.hpp).
 void scalar_contact_law(benchmark::State& state) {
   using namespace pressdem;
   const PairBatch b = bed_like_batch();
