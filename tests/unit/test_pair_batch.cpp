@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "batch_test_laws.hpp"
+
 #include "physics/pair_batch.hpp"
 
 using namespace pressdem;
@@ -145,20 +147,9 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("the batched pair kernel equals the contact law contact by contact", "[unit][contact]") {
-  LinearContactLaw law;
-  law.kn = 2000.0;
-  law.ks = 2000.0;
-  law.friction = 0.3;
-  SECTION("elastic-frictional") { check_batch(law, 11); }
-  SECTION("viscous dashpots") {
-    law.viscous_ratio = 0.2;
-    check_batch(law, 12);
-  }
-  SECTION("viscous, pulling allowed") {
-    law.viscous_ratio = 0.9;
-    law.allow_pulling = true;
-    check_batch(law, 13);
-  }
+  const int variant = GENERATE(0, 1, 2);  // elastic-frictional, viscous, viscous with pulling
+  CAPTURE(variant);
+  check_batch(test::batch_test_laws()[variant], 11 + variant);
 }
 
 TEST_CASE("the batch completion gives the same lanes with and without its gathers", "[unit][contact]") {

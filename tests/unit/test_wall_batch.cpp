@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "batch_test_laws.hpp"
+
 #include "physics/wall_batch.hpp"
 
 using namespace pressdem;
@@ -77,18 +79,7 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("the batched wall kernel equals the contact law contact by contact", "[unit][contact]") {
-  LinearContactLaw law;
-  law.kn = 2000.0;
-  law.ks = 2000.0;
-  law.friction = 0.3;
-  SECTION("elastic-frictional") { check_batch(law, 21); }
-  SECTION("viscous dashpots") {
-    law.viscous_ratio = 0.2;
-    check_batch(law, 22);
-  }
-  SECTION("viscous, pulling allowed") {
-    law.viscous_ratio = 0.9;
-    law.allow_pulling = true;
-    check_batch(law, 23);
-  }
+  const int variant = GENERATE(0, 1, 2);  // elastic-frictional, viscous, viscous with pulling
+  CAPTURE(variant);
+  check_batch(test::batch_test_laws()[variant], 21 + variant);
 }
