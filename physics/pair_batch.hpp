@@ -18,7 +18,7 @@
 
 namespace pressdem {
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
 /// base[index[k]] for the eight lanes k of mask, 0 in the others (which are not read). The zero
 /// source, rather than an undefined one, also keeps g++ 12 from warning.
 inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) noexcept {
@@ -128,7 +128,7 @@ struct alignas(64) PairBatch {
     const double* __restrict const m = from.mass;
     const double* __restrict const hist = from.shear;
     int k = 0;
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
     // Eight lanes at a time (from.small_indices: the gathers' indices fit an int32): the row balls
     // from a window where they lie close together, the other balls' and the entries' x, y, z by
     // xyz_of, eight consecutive entries' shear from plain loads.

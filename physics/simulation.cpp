@@ -758,7 +758,7 @@ PRESSDEM_WIDE_SIMD void Simulation::finish_balls(std::size_t begin, std::size_t 
   const double* const dashpot_t = Model == Damping::viscous ? dashpot_torque_.front().data() : nullptr;
   double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0, gravity_correction = 0;
   std::size_t first = begin;  // of the balls the plain loop below takes
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512VL__)  // the record comparison is a 256-bit mask compare
   // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
   // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
   {
