@@ -50,7 +50,8 @@ inline flat::Triple xyz_of(const double* xyz, __m256i ball) noexcept {
 struct NearBalls {
   std::size_t first;  ///< the lowest ball of the lanes
   __m512i offset;     ///< per lane: its ball - first (0 .. 4), 64-bit
-  /// Lanes ball: whether they qualify, given `balls` balls in all (the loads stay inside the arrays).
+  /// Whether the lanes' balls `ball` qualify (and if so sets `near`), given `balls` balls in all: the
+  /// lowest lane's ball first, all within four of it, the loads inside the arrays.
   static bool of(__m256i ball, std::size_t balls, NearBalls& near) noexcept {
     const std::uint32_t lowest = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(ball)));
     if (std::size_t{lowest} + 8 > balls) return false;

@@ -17,16 +17,6 @@
 #include <immintrin.h>
 #endif
 
-/// The per-ball loops stream whole particle arrays and take 512-bit vectors where the target has
-/// them (g++ prefers 256 bits otherwise): measured 1.9 to 3.3 ns less integration per particle-step
-/// in the dense bed (four alternating rounds). The per-ball arithmetic is the same; the energy sums may round differently (the
-/// main scene's regression exact tier still passes).
-#if defined(__x86_64__)
-#define PRESSDEM_WIDE_SIMD __attribute__((target("prefer-vector-width=512")))
-#else
-#define PRESSDEM_WIDE_SIMD
-#endif
-
 namespace pressdem {
 
 namespace {
@@ -200,7 +190,7 @@ void Simulation::kick_drift_and_measure() {
 }
 
 template <bool Move, bool Built>
-PRESSDEM_WIDE_SIMD void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
+void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& sums) {
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double g[3] = {config_.gravity.x(), config_.gravity.y(), config_.gravity.z()};
@@ -435,7 +425,7 @@ void Simulation::compute_wall_contacts() {
         const Vec3 nrm(batch.nx[k], batch.ny[k], batch.nz[k]);
         const Vec3 point(batch.px[k], batch.py[k], batch.pz[k]);
         const Vec3 wall_velocity(batch.wvx[k], batch.wvy[k], batch.wvz[k]);
-        const double arm = batch.arm[k], overlap = batch.overlap[k], r = p.radius[i];
+        const double arm = batch.arm[k], fraction = batch.overlap[k] / p.radius[i];
         p.force[i] += force;
         p.torque[i] += (-arm * nrm).cross(force);
         WallLoad& load = block_loads[w];
@@ -452,8 +442,8 @@ void Simulation::compute_wall_contacts() {
           dashpot_torque_[i] += (-arm * nrm).cross(fd);
           s.wall_dashpot_power += fd.dot(wall_velocity);
         }
-        if (overlap / r > s.overlap) {
-          s.overlap = overlap / r;
+        if (fraction > s.overlap) {
+          s.overlap = fraction;
           s.overlap_a = p.id[i];
           s.overlap_b = UINT32_MAX;
           s.overlap_wall = w;
@@ -463,7 +453,6 @@ void Simulation::compute_wall_contacts() {
       }
       batch.count = 0;
     };
-    batch.count = 0;
     // Only balls with wall candidates: the others keep the zero force that the kick left them.
     for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
       const std::uint32_t i = wall_balls_[c];
@@ -488,12 +477,9 @@ void Simulation::compute_wall_contacts() {
             history[slot].key = key;
             history[slot].shear.setZero();
           }
-          if (slot >= 0) {
-            // A second point of the same face (a curved wall may give two) continues the history the
-            // first one leaves: book the first before reading it.
-            if (touched & (1u << slot)) book();
-            touched |= 1u << slot;
-          }
+          // Every wall gives at most one point per face (Worm::query, ThreadSolid::query), so no
+          // slot serves two contacts of a step, and a contact may wait in the batch for its booking.
+          if (slot >= 0) touched |= 1u << slot;
           const Vec3& nrm = sp.normal;
           const double arm = r - 0.5 * overlap;
           const Vec3 wall_velocity = pose.velocity_at(sp.point);
@@ -745,7 +731,7 @@ void Simulation::gather_and_finish(bool kick) {
 }
 
 template <Simulation::Damping Model, bool Kick>
-PRESSDEM_WIDE_SIMD void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
+void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sums) {
   const double dt = config_.dt;
   const double half_dt = 0.5 * dt;
   const double alpha = config_.local_damping;
