@@ -663,7 +663,8 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
 
   // Batch after batch of the region's touching entries, in list order.
   const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
-  const std::uint32_t end = neighbours_.row_offset[region_begin(r + 1, n)];
+  const std::size_t region_end = region_begin(r + 1, n);
+  const std::uint32_t end = neighbours_.row_offset[region_end];
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
   const bool small = std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
@@ -693,8 +694,10 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
       touching[e] = 1;
       const Vec3 fk(batch.fx[k], batch.fy[k], batch.fz[k]);
       const Vec3 tj(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
-      const std::uint32_t record = record_of[e];
-      const bool inside = record == kNoRecord;
+      // Only an entry whose partner lies past the region has a record: its index is read only
+      // then, so the loop does not stream the record indices of the entries inside the region.
+      const bool inside = j < region_end;
+      const std::uint32_t record = inside ? kNoRecord : record_of[e];
       if (inside) {
         force[j] -= fk;
         torque[j] += tj;
