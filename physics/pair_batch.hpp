@@ -113,7 +113,7 @@ struct alignas(64) PairBatch {
     const double* omega;           ///< rad/s
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
-    bool small_indices;            ///< the particle and entry counts fit an int32 (the gathers' indices)
+    bool small_indices;            ///< the particle count fits an int32 (the gathers' ball indices)
     std::size_t balls;             ///< particle count (the lengths of the per-ball arrays)
   };
 
@@ -130,7 +130,7 @@ struct alignas(64) PairBatch {
     const double* __restrict const hist = from.shear;
     int k = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-    // Eight lanes at a time (from.small_indices: the gathers' indices fit an int32): the row balls
+    // Eight lanes at a time (from.small_indices: the gathers' ball indices fit an int32): the row balls
     // from a window where they lie close together, the other balls' and the entries' x, y, z by
     // xyz_of, eight consecutive entries' shear from plain loads.
     if (from.small_indices)

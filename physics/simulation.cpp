@@ -666,7 +666,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   const std::size_t region_end = region_begin(r + 1, n);
   const std::uint32_t end = neighbours_.row_offset[region_end];
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
-  const bool small = std::max(n, neighbours_.pair_count()) <= static_cast<std::size_t>(INT32_MAX);
+  const bool small = n <= static_cast<std::size_t>(INT32_MAX);
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
   for (std::uint32_t e = first; e < end;) {
     batch.count = 0;
