@@ -1,9 +1,11 @@
 /// Google Benchmark micro-benchmarks: neighbour-list build and one full time step on the bed, and the
 /// contact law alone on 64 bed-like contacts, as a vectorised batch (the pair loop's kernel) and one
 /// contact at a time (the wall loop's call); and the machine's own gain from a second thread, on a
-/// streaming loop and on the batch kernel, to read the engine's 1-to-2-thread speed-up against.
+/// streaming loop and on the batch kernel, and the price of one cache line moving between the two
+/// cores, to read the engine's 1-to-2-thread speed-up against.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
 #include <random>
 #include <vector>
 
@@ -93,6 +95,24 @@ void stream_triad(benchmark::State& state) {
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(n * 4 * sizeof(double)));
 }
 BENCHMARK(stream_triad)->Arg(6)->Arg(300)->Threads(1)->Threads(2)->UseRealTime();
+
+/// One cache line handed back and forth between two threads (an atomic counter each thread bumps in
+/// turn): what a ball's data cost when they change core between two phases of the step. Both threads
+/// run the same fixed iteration count; the real time reported per iteration (wall time over both
+/// threads' iterations) is one hand-over, half a round trip.
+void cache_line_round_trip(benchmark::State& state) {
+  alignas(64) static std::atomic<std::int64_t> turn{0};
+  const std::int64_t me = state.thread_index();
+  if (me == 0) turn.store(0);  // before the threads' common start; thread 1 waits for 1 at first, which no finished run leaves
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    while (turn.load(std::memory_order_acquire) != 2 * k + me) {
+    }
+    turn.store(2 * k + me + 1, std::memory_order_release);
+    ++k;
+  }
+}
+BENCHMARK(cache_line_round_trip)->Threads(2)->Iterations(200000)->UseRealTime();
 
 /// The same contacts through LinearContactLaw::evaluate one at a time (kinematics as the batch
 /// derives them): against pair_batch_law, what batching gains (the wall loop batched its contacts
