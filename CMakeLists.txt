@@ -11,7 +11,11 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -fno-math-errno -DNDEBUG")
+# -fno-trapping-math: no code here reads floating-point exception flags or enables traps. Without it
+# g++ will not execute a select's division or square root on both sides, so on targets without
+# AVX-512's masked arithmetic (AVX2) the contact law's batch loop stays scalar; with it, it
+# vectorises. Each operation still rounds as before, so results do not change.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -fno-math-errno -fno-trapping-math -DNDEBUG")
 
 if(DEM_SANITIZE)
   add_compile_options(-fsanitize=${DEM_SANITIZE} -fno-omit-frame-pointer -g)

@@ -15,6 +15,7 @@
 
 #include "physics/contact_law.hpp"
 #include "physics/flat_components.hpp"
+#include "physics/four_lanes.hpp"
 
 namespace pressdem {
 
@@ -119,9 +120,9 @@ struct alignas(64) PairBatch {
 
   /// Completes lanes 0 .. count - 1, whose entry, row, partner, dx .. dz, ri and rj the pair filter
   /// wrote: the velocities, spins, shear (and for Viscous the effective masses) of their balls and
-  /// entries. Without branches on the lanes: eight at a time where the target has AVX-512 and
-  /// from.small_indices holds (g++ does not vectorise the plain loop), else one at a time. Both give
-  /// the same lanes bit for bit.
+  /// entries. Without branches on the lanes: eight at a time where the target has AVX-512, four where
+  /// it has AVX2 only, when from.small_indices holds (g++ does not vectorise the plain loop), else one
+  /// at a time. All give the same lanes bit for bit.
   template <bool Viscous>
   void complete(const Sources& from) noexcept {
     const double* __restrict const v = from.velocity;
@@ -163,6 +164,31 @@ struct alignas(64) PairBatch {
         _mm512_storeu_pd(sx.data() + k, s.part[0]);
         _mm512_storeu_pd(sy.data() + k, s.part[1]);
         _mm512_storeu_pd(sz.data() + k, s.part[2]);
+      }
+#elif defined(__AVX2__) && !defined(__AVX512F__)
+    // Four lanes at a time (from.small_indices, as for the eight-lane path): the balls' and the
+    // entries' x, y, z by four_lanes.hpp's xyz_of.
+    if (from.small_indices)
+      for (; k + 4 <= count; k += 4) {
+        const std::uint32_t *ik = row.data() + k, *jk = partner.data() + k, *ek = entry.data() + k;
+        const four::Xyz vi = four::xyz_of(v, ik), vj = four::xyz_of(v, jk);
+        const four::Xyz wi = four::xyz_of(w, ik), wj = four::xyz_of(w, jk), s = four::xyz_of(hist, ek);
+        _mm256_storeu_pd(vx.data() + k, _mm256_sub_pd(vi.x, vj.x));
+        _mm256_storeu_pd(vy.data() + k, _mm256_sub_pd(vi.y, vj.y));
+        _mm256_storeu_pd(vz.data() + k, _mm256_sub_pd(vi.z, vj.z));
+        _mm256_storeu_pd(wix.data() + k, wi.x);
+        _mm256_storeu_pd(wiy.data() + k, wi.y);
+        _mm256_storeu_pd(wiz.data() + k, wi.z);
+        _mm256_storeu_pd(wjx.data() + k, wj.x);
+        _mm256_storeu_pd(wjy.data() + k, wj.y);
+        _mm256_storeu_pd(wjz.data() + k, wj.z);
+        if constexpr (Viscous) {
+          const __m256d mi = four::value_of(m, ik), mj = four::value_of(m, jk);
+          _mm256_storeu_pd(meff.data() + k, _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj)));
+        }
+        _mm256_storeu_pd(sx.data() + k, s.x);
+        _mm256_storeu_pd(sy.data() + k, s.y);
+        _mm256_storeu_pd(sz.data() + k, s.z);
       }
 #endif
     for (; k < count; ++k) {

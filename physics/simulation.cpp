@@ -1,6 +1,7 @@
 #include "physics/simulation.hpp"
 
 #include "physics/flat_components.hpp"
+#include "physics/four_lanes.hpp"
 
 #include <algorithm>
 #include <array>
@@ -626,6 +627,46 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       const __m128i was = _mm_maskz_loadu_epi8(lanes, touching + e);
       for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
+    }
+    return std::min(e, end);
+  }
+#elif defined(__AVX2__) && !defined(__AVX512F__)
+  // Four entries at a time (the last group's missing lanes repeat its first entry and are masked
+  // off): the balls' positions by four_lanes.hpp's xyz_of, the squared distance rounded as the plain
+  // loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), the touching ones compressed
+  // into the batch (four lanes stored, the ones past the count overwritten later).
+  if (small) {
+    const double* const xs = x->data();  // the caller has entries, so balls
+    for (; e < end && batch.count <= PairBatch::kSize - 4; e += 4) {
+      const std::uint32_t lanes = std::min<std::uint32_t>(4, end - e);
+      alignas(16) std::uint32_t ik[4], jk[4], ek[4];
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        const std::uint32_t from = e + std::min(k, lanes - 1);
+        ik[k] = row[from];
+        jk[k] = partner[from];
+        ek[k] = from;
+      }
+      const four::Xyz xi = four::xyz_of(xs, ik), xj = four::xyz_of(xs, jk);
+      const __m256d dx = _mm256_sub_pd(xi.x, xj.x), dy = _mm256_sub_pd(xi.y, xj.y), dz = _mm256_sub_pd(xi.z, xj.z);
+      const __m256d dxy = _mm256_add_pd(four::rounded(_mm256_mul_pd(dx, dx)), four::rounded(_mm256_mul_pd(dy, dy)));
+      const __m256d d2 = _mm256_fmadd_pd(dz, dz, dxy);
+      const __m256d ri = four::value_of(radius, ik), rj = four::value_of(radius, jk);
+      const __m256d reach = _mm256_add_pd(ri, rj);
+      const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &
+                               ((1u << lanes) - 1u);
+      const int k = batch.count;
+      auto load32 = [](const std::uint32_t* from) { return _mm_load_si128(reinterpret_cast<const __m128i*>(from)); };
+      four::compress_store(batch.entry.data() + k, touches, load32(ek));
+      four::compress_store(batch.row.data() + k, touches, load32(ik));
+      four::compress_store(batch.partner.data() + k, touches, load32(jk));
+      four::compress_store(batch.dx.data() + k, touches, dx);
+      four::compress_store(batch.dy.data() + k, touches, dy);
+      four::compress_store(batch.dz.data() + k, touches, dz);
+      four::compress_store(batch.ri.data() + k, touches, ri);
+      four::compress_store(batch.rj.data() + k, touches, rj);
+      batch.count += std::popcount(touches);
+      for (std::uint32_t lane = 0; lane < lanes; ++lane)
+        if (!(touches >> lane & 1u) & (touching[e + lane] != 0)) end_contact(e + lane);
     }
     return std::min(e, end);
   }

@@ -154,10 +154,11 @@ TEST_CASE("the batched pair kernel equals the contact law contact by contact", "
 
 TEST_CASE("the batch completion gives the same lanes with and without its gathers", "[unit][contact]") {
   // 300 balls with random states and 1000 list entries; complete() with small_indices (the AVX-512
-  // gathers and windows where the build has them) against the lane-by-lane completion. Random pairs
-  // in a random order take the gathers; a list in row order (3.3 entries per row ball, the batches'
-  // entries consecutive) takes the row window and the consecutive shear, up to the last balls,
-  // where the window would leave the arrays and the gathers take over again.
+  // gathers and windows, or the AVX2 four-lane loads, where the build has them) against the
+  // lane-by-lane completion. On AVX-512, random pairs in a random order take the gathers; a list in
+  // row order (3.3 entries per row ball, the batches' entries consecutive) takes the row window and
+  // the consecutive shear, up to the last balls, where the window would leave the arrays and the
+  // gathers take over again.
   const bool in_row_order = GENERATE(false, true);
   CAPTURE(in_row_order);
   std::mt19937_64 rng(11);

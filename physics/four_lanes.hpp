@@ -1,0 +1,75 @@
+#pragma once
+/// Four lanes per 256-bit vector, for the pair filter and the batch completion on targets with AVX2
+/// but without AVX-512 (which take the eight-lane paths instead): four balls' x, y, z from a plain
+/// x, y, z array, and the compress of selected lanes that AVX2 lacks as an instruction.
+#if defined(__AVX2__) && !defined(__AVX512F__)
+#include <immintrin.h>
+
+#include <array>
+#include <cstdint>
+
+namespace pressdem::four {
+
+/// The x, y and z of four balls, one vector each (lane k: ball k).
+struct Xyz {
+  __m256d x, y, z;
+};
+
+/// Balls ball[0 .. 3] (any valid indices) of a plain x, y, z array: a masked load of each ball's three
+/// components (never past the array) and a 4 x 4 transpose. The values are the stored ones.
+inline Xyz xyz_of(const double* xyz, const std::uint32_t* ball) noexcept {
+  const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
+  auto at = [&](int k) { return _mm256_maskload_pd(xyz + 3 * std::size_t{ball[k]}, first_three); };
+  const __m256d b0 = at(0), b1 = at(1), b2 = at(2), b3 = at(3);
+  const __m256d xz01 = _mm256_unpacklo_pd(b0, b1), y01 = _mm256_unpackhi_pd(b0, b1);  // x0 x1 z0 z1 / y0 y1 . .
+  const __m256d xz23 = _mm256_unpacklo_pd(b2, b3), y23 = _mm256_unpackhi_pd(b2, b3);
+  return {_mm256_permute2f128_pd(xz01, xz23, 0x20), _mm256_permute2f128_pd(y01, y23, 0x20),
+          _mm256_permute2f128_pd(xz01, xz23, 0x31)};
+}
+
+/// per_ball[ball[k]] for the four lanes.
+inline __m256d value_of(const double* per_ball, const std::uint32_t* ball) noexcept {
+  return _mm256_setr_pd(per_ball[ball[0]], per_ball[ball[1]], per_ball[ball[2]], per_ball[ball[3]]);
+}
+
+/// Per 4-bit lane mask: the 32-bit permute indices that move the selected lanes, in order, to the front.
+/// wide: of 64-bit lanes (two 32-bit halves each); narrow: of 32-bit lanes.
+struct CompressTable {
+  alignas(32) std::array<std::array<std::int32_t, 8>, 16> wide{}, narrow{};
+  constexpr CompressTable() {
+    for (int mask = 0; mask < 16; ++mask) {
+      int to = 0;
+      for (int lane = 0; lane < 4; ++lane)
+        if (mask >> lane & 1) {
+          wide[mask][2 * to] = 2 * lane;
+          wide[mask][2 * to + 1] = 2 * lane + 1;
+          narrow[mask][to] = lane;
+          ++to;
+        }
+    }
+  }
+};
+inline constexpr CompressTable kCompress{};
+
+/// The lanes of `value` selected by mask, moved to the front (the other lanes hold copies, to be
+/// overwritten later), stored as four doubles at `to`.
+inline void compress_store(double* to, unsigned mask, __m256d value) noexcept {
+  const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.wide[mask].data()));
+  _mm256_storeu_pd(to, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(value), index)));
+}
+/// The same for four 32-bit values, stored as four std::uint32_t at `to`.
+inline void compress_store(std::uint32_t* to, unsigned mask, __m128i value) noexcept {
+  const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.narrow[mask].data()));
+  const __m256i moved = _mm256_permutevar8x32_epi32(_mm256_zextsi128_si256(value), index);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm256_castsi256_si128(moved));
+}
+
+/// v as it is, but opaque to the compiler: a product passed through it is not fused into a later sum,
+/// so that a squared distance rounds as the plain loop's does.
+inline __m256d rounded(__m256d v) noexcept {
+  asm("" : "+x"(v));
+  return v;
+}
+
+}  // namespace pressdem::four
+#endif
