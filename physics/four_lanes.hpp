@@ -5,6 +5,7 @@
 #if defined(__AVX2__) && !defined(__AVX512F__)
 #include <immintrin.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -62,6 +63,56 @@ inline void compress_store(std::uint32_t* to, unsigned mask, __m128i value) noex
   const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.narrow[mask].data()));
   const __m256i moved = _mm256_permutevar8x32_epi32(_mm256_zextsi128_si256(value), index);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm256_castsi256_si128(moved));
+}
+
+/// Four balls' x, y, z components (12 doubles, ball after ball) as three vectors, for the per-ball
+/// loops, as flat_components.hpp does for eight: lane k of the three (0 .. 11) holds component k % 3
+/// of ball k / 3.
+struct Flat {
+  __m256d part[3];
+};
+
+inline Flat load(const double* from) noexcept {
+  return {{_mm256_loadu_pd(from), _mm256_loadu_pd(from + 4), _mm256_loadu_pd(from + 8)}};
+}
+inline void store(double* to, const Flat& t) noexcept {
+  for (int p = 0; p < 3; ++p) _mm256_storeu_pd(to + 4 * p, t.part[p]);
+}
+
+/// One value per ball (four lanes) repeated for each of its three components.
+inline Flat spread(__m256d per_ball) noexcept {
+  return {{_mm256_permute4x64_pd(per_ball, 0x40), _mm256_permute4x64_pd(per_ball, 0xa5),
+           _mm256_permute4x64_pd(per_ball, 0xfe)}};  // balls 0 0 0 1, 1 1 2 2, 2 3 3 3
+}
+
+/// A vector (x, y, z) repeated for each of the four balls.
+inline Flat repeat(const double v[3]) noexcept {
+  return {{_mm256_setr_pd(v[0], v[1], v[2], v[0]), _mm256_setr_pd(v[1], v[2], v[0], v[1]),
+           _mm256_setr_pd(v[2], v[0], v[1], v[2])}};
+}
+
+/// The components sorted by kind: x, y and z of the four balls, one vector each.
+inline Xyz by_component(const Flat& t) noexcept {
+  const __m256d a = t.part[0], b = t.part[1], c = t.part[2];  // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3
+  const __m256d x = _mm256_blend_pd(_mm256_blend_pd(a, b, 0x4), c, 0x2);  // x0 x3 x2 x1
+  const __m256d y = _mm256_blend_pd(_mm256_blend_pd(a, b, 0x9), c, 0x4);  // y1 y0 y3 y2
+  const __m256d z = _mm256_blend_pd(_mm256_blend_pd(a, b, 0x2), c, 0x9);  // z2 z1 z0 z3
+  return {_mm256_permute4x64_pd(x, 0x6c), _mm256_permute4x64_pd(y, 0xb1), _mm256_permute4x64_pd(z, 0xc6)};
+}
+
+/// The sum of the four lanes, in lane order.
+inline double sum(__m256d v) noexcept {
+  alignas(32) double lane[4];
+  _mm256_store_pd(lane, v);
+  return ((lane[0] + lane[1]) + lane[2]) + lane[3];
+}
+/// The largest of the four lanes (NaN lanes are passed over, as by std::max from 0).
+inline double largest(__m256d v) noexcept {
+  alignas(32) double lane[4];
+  _mm256_store_pd(lane, v);
+  double most = 0.0;
+  for (double x : lane) most = std::max(most, x);
+  return most;
 }
 
 /// v as it is, but opaque to the compiler: a product passed through it is not fused into a later sum,

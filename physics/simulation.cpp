@@ -245,6 +245,51 @@ void Simulation::drift_balls(std::size_t begin, std::size_t end, PositionSums& s
     probe = flat::sum(probe8);
     moved2 = flat::largest(moved8);
   }
+#elif defined(__AVX2__) && !defined(__AVX512F__)
+  // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
+  {
+    const four::Flat gravity = four::repeat(g);
+    __m256d height4 = _mm256_setzero_pd(), probe4 = _mm256_setzero_pd(), moved4 = _mm256_setzero_pd();
+    for (; first + 4 <= end; first += 4) {
+      const std::size_t i = first;
+      const std::size_t c0 = 3 * i;
+      four::Flat x = four::load(position + c0);
+      if constexpr (Move) {
+        const four::Flat half_dt_inv_mass = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_mass + i)));
+        const four::Flat half_dt_inv_inertia = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_inertia + i)));
+        const four::Flat f = four::load(force + c0), t = four::load(torque + c0);
+        four::Flat v = four::load(velocity + c0), w = four::load(omega + c0);
+        for (int p = 0; p < 3; ++p) {
+          v.part[p] = _mm256_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
+          w.part[p] = _mm256_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
+          x.part[p] = _mm256_fmadd_pd(_mm256_set1_pd(dt), v.part[p], x.part[p]);
+        }
+        four::store(velocity + c0, v);
+        four::store(omega + c0, w);
+        four::store(position + c0, x);
+      }
+      const four::Flat zero{{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()}};
+      four::store(force + c0, zero);
+      four::store(torque + c0, zero);
+      const four::Flat m = four::spread(_mm256_loadu_pd(mass + i));
+      for (int p = 0; p < 3; ++p) {
+        height4 = _mm256_fmadd_pd(_mm256_mul_pd(m.part[p], gravity.part[p]), x.part[p], height4);
+        probe4 = _mm256_add_pd(probe4, x.part[p]);
+      }
+      if constexpr (Built) {
+        const four::Flat ref = four::load(reference + c0);
+        four::Flat d;
+        for (int p = 0; p < 3; ++p) d.part[p] = _mm256_sub_pd(x.part[p], ref.part[p]);
+        const four::Xyz dc = four::by_component(d);
+        const __m256d d2 = _mm256_fmadd_pd(dc.z, dc.z, _mm256_fmadd_pd(dc.y, dc.y, _mm256_mul_pd(dc.x, dc.x)));
+        // As std::max(moved, d2): a NaN d2 is passed over (the comparison is false).
+        moved4 = _mm256_blendv_pd(moved4, d2, _mm256_cmp_pd(d2, moved4, _CMP_GT_OQ));
+      }
+    }
+    potential = -four::sum(height4);
+    probe = four::sum(probe4);
+    moved2 = four::largest(moved4);
+  }
 #endif
 #pragma omp simd reduction(+ : potential, probe) reduction(max : moved2)
   for (std::size_t i = first; i < end; ++i) {
@@ -856,6 +901,75 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
     damp_back = flat::sum(back);
     damp_forward = flat::sum(forward);
     gravity_correction = flat::sum(correction);
+  }
+#elif defined(__AVX2__) && !defined(__AVX512F__)
+  // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
+  {
+    const four::Flat gravity = four::repeat(g);
+    const __m256d zero = _mm256_setzero_pd();
+    __m256d kt = zero, kr = zero, back = zero, forward = zero, correction = zero;
+    auto opposing4 = [zero](__m256d magnitude, __m256d rate) {
+      const __m256d negative = _mm256_sub_pd(zero, magnitude);
+      return _mm256_blendv_pd(_mm256_and_pd(_mm256_cmp_pd(rate, zero, _CMP_LT_OQ), magnitude), negative,
+                              _mm256_cmp_pd(rate, zero, _CMP_GT_OQ));
+    };
+    auto set = [](double value) { return _mm256_set1_pd(value); };
+    for (; first + 4 <= end; first += 4) {
+      const std::size_t i = first;
+      const std::size_t c0 = 3 * i;
+      const __m256d m4 = _mm256_loadu_pd(mass + i), im4 = _mm256_loadu_pd(inv_mass + i), ii4 = _mm256_loadu_pd(inv_inertia + i);
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i));
+      const __m128i next = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i + 1));
+      const __m256d alone = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpeq_epi32(here, next)));
+      const four::Flat weight = four::spread(_mm256_and_pd(alone, m4));
+      const four::Flat m = four::spread(m4), im = four::spread(im4), ii = four::spread(ii4);
+      const four::Flat half_inertia = four::spread(_mm256_div_pd(set(0.5), ii4));
+      four::Flat f = four::load(force + c0), tq = four::load(torque + c0);
+      four::Flat v = four::load(velocity + c0), w = four::load(omega + c0);
+      for (int p = 0; p < 3; ++p) {
+        f.part[p] = _mm256_fmadd_pd(weight.part[p], gravity.part[p], f.part[p]);
+        if constexpr (Model != Damping::none) {
+          __m256d fd, md;
+          if constexpr (Model == Damping::local) {
+            const __m256d magnitude_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffff));
+            fd = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, f.part[p])), v.part[p]);
+            md = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, tq.part[p])), w.part[p]);
+            f.part[p] = _mm256_add_pd(f.part[p], fd);
+            tq.part[p] = _mm256_add_pd(tq.part[p], md);
+          } else {
+            fd = _mm256_loadu_pd(dashpot_f + c0 + 4 * p);
+            md = _mm256_loadu_pd(dashpot_t + c0 + 4 * p);
+          }
+          back = _mm256_fmadd_pd(fd, v.part[p], _mm256_fmadd_pd(md, w.part[p], back));
+          const __m256d v_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), im.part[p]), f.part[p], v.part[p]);
+          const __m256d w_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), ii.part[p]), tq.part[p], w.part[p]);
+          forward = _mm256_fmadd_pd(fd, v_next, _mm256_fmadd_pd(md, w_next, forward));
+        }
+        if constexpr (Kick) {
+          v.part[p] = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), im.part[p]), f.part[p], v.part[p]);
+          w.part[p] = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), ii.part[p]), tq.part[p], w.part[p]);
+        }
+        const __m256d a = _mm256_mul_pd(im.part[p], f.part[p]), alpha_rot = _mm256_mul_pd(ii.part[p], tq.part[p]);
+        const __m256d q = set(quarter_dt2);
+        kt = _mm256_fmadd_pd(_mm256_mul_pd(set(0.5), m.part[p]),
+                             _mm256_fnmadd_pd(_mm256_mul_pd(q, a), a, _mm256_mul_pd(v.part[p], v.part[p])), kt);
+        kr = _mm256_fmadd_pd(half_inertia.part[p],
+                             _mm256_fnmadd_pd(_mm256_mul_pd(q, alpha_rot), alpha_rot, _mm256_mul_pd(w.part[p], w.part[p])), kr);
+        correction = _mm256_fmadd_pd(_mm256_mul_pd(set(2.0), m.part[p]), _mm256_mul_pd(a, gravity.part[p]), correction);
+      }
+      correction = _mm256_fnmadd_pd(set(g2), m4, correction);
+      four::store(force + c0, f);
+      four::store(torque + c0, tq);
+      if constexpr (Kick) {
+        four::store(velocity + c0, v);
+        four::store(omega + c0, w);
+      }
+    }
+    kinetic_t = four::sum(kt);
+    kinetic_r = four::sum(kr);
+    damp_back = four::sum(back);
+    damp_forward = four::sum(forward);
+    gravity_correction = four::sum(correction);
   }
 #endif
 #pragma omp simd reduction(+ : kinetic_t, kinetic_r, damp_back, damp_forward, gravity_correction)
