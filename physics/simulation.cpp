@@ -676,21 +676,23 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
     return std::min(e, end);
   }
 #elif defined(__AVX2__) && !defined(__AVX512F__)
-  // Four entries at a time (the last group's missing lanes repeat its first entry and are masked
-  // off): the balls' positions by four_lanes.hpp's xyz_of, the squared distance rounded as the plain
-  // loop below rounds it ((dx^2 + dy^2) + dz^2, the last term fused), the touching ones compressed
-  // into the batch (four lanes stored, the ones past the count overwritten later).
+  // Four entries at a time (the last group's missing lanes read ball 0 and are masked off): the
+  // balls' positions by four_lanes.hpp's xyz_of, the squared distance rounded as the plain loop below
+  // rounds it ((dx^2 + dy^2) + dz^2, the last term fused), the touching ones compressed into the
+  // batch (four lanes stored, the ones past the count overwritten later).
   if (small) {
     const double* const xs = x->data();  // the caller has entries, so balls
     for (; e < end && batch.count <= PairBatch::kSize - 4; e += 4) {
       const std::uint32_t lanes = std::min<std::uint32_t>(4, end - e);
-      alignas(16) std::uint32_t ik[4], jk[4], ek[4];
-      for (std::uint32_t k = 0; k < 4; ++k) {
-        const std::uint32_t from = e + std::min(k, lanes - 1);
-        ik[k] = row[from];
-        jk[k] = partner[from];
-        ek[k] = from;
-      }
+      const __m128i lane_mask = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(lanes)), _mm_setr_epi32(0, 1, 2, 3));
+      const __m128i ek = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(e)), _mm_setr_epi32(0, 1, 2, 3));
+      auto indices = [&](const std::uint32_t* from) {  // masked lanes: ball 0
+        return _mm_maskload_epi32(reinterpret_cast<const int*>(from + e), lane_mask);
+      };
+      const __m128i i4 = indices(row), j4 = indices(partner);
+      alignas(16) std::uint32_t ik[4], jk[4];  // whole-vector stores, so the lane loads below forward
+      _mm_store_si128(reinterpret_cast<__m128i*>(ik), i4);
+      _mm_store_si128(reinterpret_cast<__m128i*>(jk), j4);
       const four::Xyz xi = four::xyz_of(xs, ik), xj = four::xyz_of(xs, jk);
       const __m256d dx = _mm256_sub_pd(xi.x, xj.x), dy = _mm256_sub_pd(xi.y, xj.y), dz = _mm256_sub_pd(xi.z, xj.z);
       const __m256d dxy = _mm256_add_pd(four::rounded(_mm256_mul_pd(dx, dx)), four::rounded(_mm256_mul_pd(dy, dy)));
@@ -700,10 +702,9 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &
                                ((1u << lanes) - 1u);
       const int k = batch.count;
-      auto load32 = [](const std::uint32_t* from) { return _mm_load_si128(reinterpret_cast<const __m128i*>(from)); };
-      four::compress_store(batch.entry.data() + k, touches, load32(ek));
-      four::compress_store(batch.row.data() + k, touches, load32(ik));
-      four::compress_store(batch.partner.data() + k, touches, load32(jk));
+      four::compress_store(batch.entry.data() + k, touches, ek);
+      four::compress_store(batch.row.data() + k, touches, i4);
+      four::compress_store(batch.partner.data() + k, touches, j4);
       four::compress_store(batch.dx.data() + k, touches, dx);
       four::compress_store(batch.dy.data() + k, touches, dy);
       four::compress_store(batch.dz.data() + k, touches, dz);
