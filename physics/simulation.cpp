@@ -679,8 +679,11 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
   // Four entries at a time (the last group's missing lanes read ball 0 and are masked off): the
   // balls' positions by four_lanes.hpp's xyz_of, the squared distance rounded as the plain loop below
   // rounds it ((dx^2 + dy^2) + dz^2, the last term fused), the touching ones compressed into the
-  // batch (four lanes stored, the ones past the count overwritten later).
+  // batch (four lanes stored, the ones past the count overwritten later). The partners' position
+  // and radius lines are requested 64 entries ahead (the 2 mm press's pair contacts, alternating
+  // runs with and without: docs/performance.md).
   if (small) {
+    constexpr std::uint32_t kPrefetchAhead = 64;
     const double* const xs = x->data();  // the caller has entries, so balls
     for (; e < end && batch.count <= PairBatch::kSize - 4; e += 4) {
       const std::uint32_t lanes = std::min<std::uint32_t>(4, end - e);
@@ -690,6 +693,12 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
         return _mm_maskload_epi32(reinterpret_cast<const int*>(from + e), lane_mask);
       };
       const __m128i i4 = indices(row), j4 = indices(partner);
+      if (e + kPrefetchAhead + 4 <= end)  // the partners' lines, ahead of their loads
+        for (std::uint32_t a = 0; a < 4; ++a) {
+          const std::uint32_t j = partner[e + kPrefetchAhead + a];
+          __builtin_prefetch(xs + 3 * std::size_t{j});
+          __builtin_prefetch(radius + j);
+        }
       alignas(16) std::uint32_t ik[4], jk[4];  // whole-vector stores, so the lane loads below forward
       _mm_store_si128(reinterpret_cast<__m128i*>(ik), i4);
       _mm_store_si128(reinterpret_cast<__m128i*>(jk), j4);
