@@ -115,11 +115,16 @@ inline double largest(__m256d v) noexcept {
   return most;
 }
 
-/// v as it is, but opaque to the compiler: a product passed through it is not fused into a later sum,
-/// so that a squared distance rounds as the plain loop's does.
+/// v as it is, but opaque to the compiler: a product passed through it is not fused into a later sum.
 inline __m256d rounded(__m256d v) noexcept {
   asm("" : "+x"(v));
   return v;
+}
+
+/// dx^2 + dy^2 + dz^2 per lane, rounded as the plain loops' Vec3::squaredNorm() rounds it:
+/// (dx^2 + dy^2) + dz^2 with the last term fused.
+inline __m256d squared_norm(__m256d dx, __m256d dy, __m256d dz) noexcept {
+  return _mm256_fmadd_pd(dz, dz, _mm256_add_pd(rounded(_mm256_mul_pd(dx, dx)), rounded(_mm256_mul_pd(dy, dy))));
 }
 
 }  // namespace pressdem::four

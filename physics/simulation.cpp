@@ -704,8 +704,7 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       _mm_store_si128(reinterpret_cast<__m128i*>(jk), j4);
       const four::Xyz xi = four::xyz_of(xs, ik), xj = four::xyz_of(xs, jk);
       const __m256d dx = _mm256_sub_pd(xi.x, xj.x), dy = _mm256_sub_pd(xi.y, xj.y), dz = _mm256_sub_pd(xi.z, xj.z);
-      const __m256d dxy = _mm256_add_pd(four::rounded(_mm256_mul_pd(dx, dx)), four::rounded(_mm256_mul_pd(dy, dy)));
-      const __m256d d2 = _mm256_fmadd_pd(dz, dz, dxy);
+      const __m256d d2 = four::squared_norm(dx, dy, dz);
       const __m256d ri = four::value_of(radius, ik), rj = four::value_of(radius, jk);
       const __m256d reach = _mm256_add_pd(ri, rj);
       const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &

@@ -27,3 +27,20 @@ pressdem_add_test(unit_wall_batch
   SOURCES test_wall_batch.cpp
   LABELS unit
   LIBS pressdem_physics)
+
+## The AVX2 four-lane helpers exist only where the target has AVX2 but not AVX-512.
+include(CheckCXXSourceCompiles)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" pressdem_build_type)
+set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${pressdem_build_type}}")
+check_cxx_source_compiles("
+#if !defined(__AVX2__) || defined(__AVX512F__)
+#error not an AVX2-only target
+#endif
+int main() { return 0; }" PRESSDEM_AVX2_ONLY)
+unset(CMAKE_REQUIRED_FLAGS)
+if(PRESSDEM_AVX2_ONLY)
+  pressdem_add_test(unit_four_lanes
+    SOURCES test_four_lanes.cpp
+    LABELS unit
+    LIBS pressdem_physics)
+endif()
