@@ -103,10 +103,14 @@ struct alignas(64) PairBatch {
   Lanes dfx, dfy, dfz;                     ///< dashpot part of f (N), viscous law only
   Lanes dtix, dtiy, dtiz, dtjx, dtjy, dtjz;///< its torques on i and j (N m), viscous law only
   Lanes normal_force, slip, stored;        ///< N, J (slip work of the step), J (spring energy)
-  Lanes overlap_fraction;                  ///< overlap / smaller radius (-)
+  Lanes depth;                             ///< overlap r_i + r_j - |x_i - x_j| (m)
+  Lanes smaller_radius;                    ///< min(r_i, r_j) (m)
   // Over all lanes, from evaluate().
   double stored_sum = 0, slip_sum = 0;     ///< J
   double largest_overlap_fraction = 0;     ///< (-), 0 when no lane has a positive one
+
+  /// Overlap / smaller radius of lane k (-), as evaluate() rounds it for largest_overlap_fraction.
+  double overlap_fraction(int k) const noexcept { return depth[k] / smaller_radius[k]; }
 
   /// The particles' arrays as plain components: component c of ball i is [3 i + c], of entry e [3 e + c].
   struct Sources {
@@ -258,14 +262,28 @@ struct alignas(64) PairBatch {
       normal_force[k] = c.normal_force;
       slip[k] = c.slip_energy;
       stored[k] = c.stored_energy;
-      overlap_fraction[k] = overlap / std::min(ri[k], rj[k]);
+      depth[k] = overlap;
+      smaller_radius[k] = std::min(ri[k], rj[k]);
     }
-    double stored_total = 0, slip_total = 0, largest = 0;
-#pragma omp simd reduction(+ : stored_total, slip_total) reduction(max : largest)
+    // The largest overlap fraction, without a division per lane where every lane has the same
+    // smaller radius r: a division by r rounds monotonically, so the largest of the rounded
+    // fractions is the largest depth divided by r (and 0 / r = 0 when none is positive).
+    double stored_total = 0, slip_total = 0, deepest = 0;
+    int mixed = 0;  // a lane's smaller radius differs from lane 0's (or is NaN)
+    const double r0 = count > 0 ? smaller_radius[0] : 0.0;
+#pragma omp simd reduction(+ : stored_total, slip_total) reduction(max : deepest) reduction(| : mixed)
     for (int k = 0; k < count; ++k) {
       stored_total += stored[k];
       slip_total += slip[k];
-      largest = std::max(largest, overlap_fraction[k]);
+      deepest = std::max(deepest, depth[k]);
+      mixed |= smaller_radius[k] != r0;
+    }
+    double largest = 0;
+    if (!mixed && count > 0) {
+      largest = deepest / r0;
+    } else {
+#pragma omp simd reduction(max : largest)
+      for (int k = 0; k < count; ++k) largest = std::max(largest, depth[k] / smaller_radius[k]);
     }
     stored_sum = stored_total;
     slip_sum = slip_total;

@@ -774,7 +774,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
     s.slip += batch.slip_sum;
     if (batch.largest_overlap_fraction > s.overlap) {  // the first lane with the largest overlap
       int k = 0;
-      while (k + 1 < lanes && batch.overlap_fraction[k] != batch.largest_overlap_fraction) ++k;
+      while (k + 1 < lanes && batch.overlap_fraction(k) != batch.largest_overlap_fraction) ++k;
       s.overlap = batch.largest_overlap_fraction;
       s.overlap_a = id[batch.row[k]];
       s.overlap_b = id[batch.partner[k]];

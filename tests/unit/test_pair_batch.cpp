@@ -22,12 +22,15 @@ struct Contact {
   double ri, rj, mi, mj;
 };
 
-Contact random_contact(std::mt19937_64& rng) {
+/// equal_radii: every ball 3.5 mm (the batch then finds its largest overlap fraction without a
+/// division per lane), else radii within 30 % of that.
+Contact random_contact(std::mt19937_64& rng, bool equal_radii) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   auto vec = [&](double scale) -> Vec3 { return Vec3(u(rng), u(rng), u(rng)) * scale; };
   Contact c;
   c.ri = 0.0035 * (1.0 + 0.3 * u(rng));
   c.rj = 0.0035 * (1.0 + 0.3 * u(rng));
+  if (equal_radii) c.ri = c.rj = 0.0035;
   c.mi = 500.0 * 4.0 / 3.0 * M_PI * c.ri * c.ri * c.ri;
   c.mj = 500.0 * 4.0 / 3.0 * M_PI * c.rj * c.rj * c.rj;
   c.xi = vec(0.01);
@@ -75,13 +78,13 @@ constexpr double kTol = 1e-10;
 /// |a - b| relative to `scale`.
 double off(double a, double b, double scale) { return std::abs(a - b) / scale; }
 
-void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
+void check_batch(const LinearContactLaw& law, std::uint64_t seed, bool equal_radii) {
   std::mt19937_64 rng(seed);
   const double dt = 2e-5;
   PairBatch batch;
   std::vector<Contact> contacts;
   for (int k = 0; k < 53; ++k) {  // not a multiple of the vector width: the remainder loop is used too
-    const Contact c = random_contact(rng);
+    const Contact c = random_contact(rng, equal_radii);
     contacts.push_back(c);
     const int lane = batch.count++;
     const Vec3 d = c.xi - c.xj, v = c.vi - c.vj;
@@ -125,7 +128,7 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
     CHECK(off(batch.normal_force[k], r.res.normal_force, f) < kTol);
     CHECK(off(batch.stored[k], r.res.stored_energy, e) < kTol);
     CHECK(off(batch.slip[k], r.res.slip_energy, e) < kTol);
-    CHECK(batch.overlap_fraction[k] == Approx(r.fraction).epsilon(kTol));
+    CHECK(batch.overlap_fraction(k) == Approx(r.fraction).epsilon(kTol));
     if (law.viscous_ratio > 0.0) {
       CHECK(off(batch.dfx[k], r.res.dashpot_force.x(), f) < kTol);
       CHECK(off(batch.dfy[k], r.res.dashpot_force.y(), f) < kTol);
@@ -137,8 +140,9 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
   CHECK(std::abs(batch.stored_sum - stored) < kTol * energy_scale);
   CHECK(std::abs(batch.slip_sum - slip) < kTol * energy_scale);
   CHECK(batch.largest_overlap_fraction == Approx(largest).epsilon(kTol));
-  CHECK(std::find(batch.overlap_fraction.begin(), batch.overlap_fraction.begin() + batch.count,
-                  batch.largest_overlap_fraction) != batch.overlap_fraction.begin() + batch.count);
+  double lane_largest = 0;  // the largest of the lanes' own fractions, to the bit
+  for (int k = 0; k < batch.count; ++k) lane_largest = std::max(lane_largest, batch.overlap_fraction(k));
+  CHECK(batch.largest_overlap_fraction == lane_largest);
   // The random set holds both regimes, so both branches of the law were compared.
   CHECK(sliding > 5);
   CHECK(sliding < batch.count - 5);
@@ -148,8 +152,9 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
 
 TEST_CASE("the batched pair kernel equals the contact law contact by contact", "[unit][contact]") {
   const int variant = GENERATE(0, 1, 2);  // elastic-frictional, viscous, viscous with pulling
-  CAPTURE(variant);
-  check_batch(test::batch_test_laws()[variant], 11 + variant);
+  const bool equal_radii = GENERATE(false, true);
+  CAPTURE(variant, equal_radii);
+  check_batch(test::batch_test_laws()[variant], 11 + variant, equal_radii);
 }
 
 TEST_CASE("the batch completion gives the same lanes with and without its gathers", "[unit][contact]") {
