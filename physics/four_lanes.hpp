@@ -1,7 +1,8 @@
 #pragma once
-/// Four lanes per 256-bit vector, for the pair filter and the batch completion on targets with AVX2
-/// but without AVX-512 (which take the eight-lane paths instead): four balls' x, y, z from a plain
-/// x, y, z array, and the compress of selected lanes that AVX2 lacks as an instruction.
+/// Four lanes per 256-bit vector, for the pair filter, the batch completion and the per-ball loops on
+/// targets with AVX2 but without AVX-512 (which take the eight-lane paths instead): four balls' x, y,
+/// z from a plain x, y, z array, the compress of selected lanes that AVX2 lacks as an instruction, and
+/// four balls' components as they lie (Flat).
 #if defined(__AVX2__) && !defined(__AVX512F__)
 #include <immintrin.h>
 

@@ -58,7 +58,7 @@ TEST_CASE("four-lane compress moves the selected lanes to the front in order", "
 }
 
 TEST_CASE("four-lane loads give the stored components", "[unit][simd]") {
-  // Seven balls' x, y, z (21 doubles, nothing after them: the masked loads must stay inside).
+  // Seven balls' x, y, z (21 doubles); ball 6 is the last, so its load reads the array's last three.
   std::vector<double> xyz(21);
   for (std::size_t k = 0; k < xyz.size(); ++k) xyz[k] = 0.5 + static_cast<double>(k);
   const std::uint32_t balls[4] = {6, 0, 3, 6};
