@@ -21,9 +21,11 @@ struct ContactKinematics {
 struct ContactLane {
   double nx, ny, nz;        ///< unit normal, towards this particle
   double overlap;           ///< m
-  double vx, vy, vz;        ///< relative velocity of the contact point (m/s)
+  double vx, vy, vz;        ///< relative velocity of the contact point (m/s); its tangential part
+                            ///< after LinearContactLaw::split_motion()
   double effective_mass;    ///< kg (read by the viscous model only)
   double sx, sy, sz;        ///< tangential spring displacement (m), in and out
+  double vn = 0;            ///< normal rate v.n (m/s), from LinearContactLaw::split_motion()
   double fx = 0, fy = 0, fz = 0;     ///< force on this particle (N)
   double dx = 0, dy = 0, dz = 0;     ///< its dashpot part (N), viscous model only
   double normal_force = 0, slip_energy = 0, stored_energy = 0;  ///< N, J, J
@@ -80,12 +82,41 @@ struct LinearContactLaw {
   }
 
   /// The law itself, on one lane, without branches (selects only), so that a loop over lanes
-  /// vectorises. Viscous must be viscous_ratio > 0.
+  /// vectorises: split_motion() then spring_forces(). Viscous must be viscous_ratio > 0.
   template <bool Viscous>
   [[gnu::always_inline]] inline void apply(ContactLane& c, double dt) const noexcept {
-    const double vn = c.vx * c.nx + c.vy * c.ny + c.vz * c.nz;
-    const double vtx = c.vx - vn * c.nx, vty = c.vy - vn * c.ny, vtz = c.vz - vn * c.nz;
+    split_motion(c);
+    spring_forces<Viscous>(c, dt);
+  }
 
+  /// The law's first stage: splits the relative velocity into its normal rate c.vn and tangential
+  /// part (c.vx .. c.vz, in place) and rotates the shear history into the current tangent plane
+  /// keeping its length (objectivity; c.sx .. c.sz, in place). A batch may run the two stages as two
+  /// loops over its lanes: each loop's chain of divisions and square roots is then short enough for
+  /// the processor to overlap several lanes' chains, and every value rounds as in apply().
+  [[gnu::always_inline]] inline void split_motion(ContactLane& c) const noexcept {
+    const double vn = c.vx * c.nx + c.vy * c.ny + c.vz * c.nz;
+    c.vn = vn;
+    c.vx -= vn * c.nx;
+    c.vy -= vn * c.ny;
+    c.vz -= vn * c.nz;
+
+    const double old_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
+    const double sn = old_len2 > 0.0 ? c.sx * c.nx + c.sy * c.ny + c.sz * c.nz : 0.0;
+    double rx = c.sx - sn * c.nx, ry = c.sy - sn * c.ny, rz = c.sz - sn * c.nz;
+    const double new_len2 = rx * rx + ry * ry + rz * rz;
+    const double rescale = old_len2 > 0.0 && new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
+    c.sx = rx * rescale;
+    c.sy = ry * rescale;
+    c.sz = rz * rescale;
+  }
+
+  /// The law's second stage, on a lane that split_motion() has prepared: the normal force, the
+  /// tangential spring capped at mu Fn, the forces, the slip work and the stored energy.
+  template <bool Viscous>
+  [[gnu::always_inline]] inline void spring_forces(ContactLane& c, double dt) const noexcept {
+    const double vn = c.vn;
+    const double vtx = c.vx, vty = c.vy, vtz = c.vz;
     const double spring_n = kn * c.overlap;
     double fn = spring_n;
     double ct = 0.0;
@@ -95,16 +126,7 @@ struct LinearContactLaw {
     }
     fn = allow_pulling ? fn : (fn > 0.0 ? fn : 0.0);
 
-    // Rotate the history into the current tangent plane, keeping its length (objectivity).
-    const double old_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
-    const double sn = old_len2 > 0.0 ? c.sx * c.nx + c.sy * c.ny + c.sz * c.nz : 0.0;
-    double rx = c.sx - sn * c.nx, ry = c.sy - sn * c.ny, rz = c.sz - sn * c.nz;
-    const double new_len2 = rx * rx + ry * ry + rz * rz;
-    const double rescale = old_len2 > 0.0 && new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
-    rx *= rescale;
-    ry *= rescale;
-    rz *= rescale;
-
+    const double rx = c.sx, ry = c.sy, rz = c.sz;  // the rotated history
     const double ix = vtx * dt, iy = vty * dt, iz = vtz * dt;
     const double tx = rx + ix, ty = ry + iy, tz = rz + iz;  // trial displacement
     const double fs_len2 = ks * ks * (tx * tx + ty * ty + tz * tz);
@@ -117,8 +139,11 @@ struct LinearContactLaw {
     const double fsx = -ks * c.sx, fsy = -ks * c.sy, fsz = -ks * c.sz;
     // Work put in by the relative motion (trapezoidal force, as the integrator sees it) minus the
     // change of stored energy: exactly what the spring did not store.
+    // The rotated history's squared length as g++ rounded it when both stages were one loop body
+    // (x^2 fused onto y^2, then z^2): written out, so that the two-loop batches round it the same.
+    const double rotated_len2 = std::fma(rz, rz, std::fma(rx, rx, ry * ry));
     const double slip = 0.5 * ks * ((rx + c.sx) * ix + (ry + c.sy) * iy + (rz + c.sz) * iz) -
-                        0.5 * ks * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz - (rx * rx + ry * ry + rz * rz));
+                        0.5 * ks * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz - rotated_len2);
     c.slip_energy = sliding ? slip : 0.0;
     c.sliding = sliding;
     const double cdt = Viscous && !sliding ? -ct : 0.0;  // tangential dashpot only while sticking

@@ -90,14 +90,15 @@ struct alignas(64) PairBatch {
   // Inputs: entry .. rj from the pair filter, the rest from complete().
   Lanes dx, dy, dz;                        ///< x_i - x_j (m)
   Lanes ri, rj;                            ///< radii (m)
-  Lanes vx, vy, vz;                        ///< v_i - v_j (m/s)
+  Lanes vx, vy, vz;                        ///< v_i - v_j (m/s); after evaluate(), the contact point's tangential relative velocity
   Lanes wix, wiy, wiz, wjx, wjy, wjz;      ///< angular velocities of i and j (rad/s)
   Lanes meff;                              ///< m_i m_j / (m_i + m_j) (kg), viscous model only
   Lanes sx, sy, sz;                        ///< shear of i relative to j (m): history in, updated out
 
   // Outputs of evaluate().
   Lanes nx, ny, nz;                        ///< unit normal from j towards i
-  Lanes arm_i;                             ///< lever arm of i, centre to contact point (m)
+  Lanes arm_i, arm_j;                      ///< lever arms of i and j, centre to contact point (m)
+  Lanes vn;                                ///< normal rate (v_i - v_j).n at the contact (m/s), viscous law only
   Lanes fx, fy, fz;                        ///< contact force on i (N); j gets -f
   Lanes tix, tiy, tiz, tjx, tjy, tjz;      ///< torque of the contact on i and on j (N m)
   Lanes dfx, dfy, dfz;                     ///< dashpot part of f (N), viscous law only
@@ -213,10 +214,12 @@ struct alignas(64) PairBatch {
     }
   }
 
-  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.
+  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0. Two loops over the lanes, the
+  /// law's two stages (LinearContactLaw::split_motion, spring_forces): the geometry and the history's
+  /// rotation, then the forces, each value rounded as in one loop.
   template <bool ViscousLaw>
   void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
-    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loop vectorises
+    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loops vectorise
     for (int k = 0; k < count; ++k) {
       const double dist = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
       const double inv_dist = 1.0 / dist;
@@ -232,11 +235,30 @@ struct alignas(64) PairBatch {
                     vx[k] - (ay * uz - az * uy),
                     vy[k] - (az * ux - ax * uz),
                     vz[k] - (ax * uy - ay * ux),
-                    meff[k],
+                    0.0,
                     sx[k],
                     sy[k],
                     sz[k]};
-      law.apply<ViscousLaw>(c, dt);
+      law.split_motion(c);
+      nx[k] = ux;
+      ny[k] = uy;
+      nz[k] = uz;
+      depth[k] = overlap;
+      arm_i[k] = ai;
+      arm_j[k] = aj;
+      vx[k] = c.vx;
+      vy[k] = c.vy;
+      vz[k] = c.vz;
+      if constexpr (ViscousLaw) vn[k] = c.vn;
+      sx[k] = c.sx;
+      sy[k] = c.sy;
+      sz[k] = c.sz;
+    }
+    for (int k = 0; k < count; ++k) {
+      const double ux = nx[k], uy = ny[k], uz = nz[k], ai = arm_i[k], aj = arm_j[k];
+      ContactLane c{ux, uy, uz, depth[k], vx[k], vy[k], vz[k], meff[k], sx[k], sy[k], sz[k]};
+      if constexpr (ViscousLaw) c.vn = vn[k];
+      law.spring_forces<ViscousLaw>(c, dt);
       sx[k] = c.sx;
       sy[k] = c.sy;
       sz[k] = c.sz;
@@ -255,14 +277,9 @@ struct alignas(64) PairBatch {
         dfx[k] = c.dx, dfy[k] = c.dy, dfz[k] = c.dz;
         torques(c.dx, c.dy, c.dz, dtix, dtiy, dtiz, dtjx, dtjy, dtjz);
       }
-      nx[k] = ux;
-      ny[k] = uy;
-      nz[k] = uz;
-      arm_i[k] = ai;
       normal_force[k] = c.normal_force;
       slip[k] = c.slip_energy;
       stored[k] = c.stored_energy;
-      depth[k] = overlap;
       smaller_radius[k] = std::min(ri[k], rj[k]);
     }
     // The largest overlap fraction, without a division per lane where every lane has the same
