@@ -54,13 +54,15 @@ struct CompressTable {
 inline constexpr CompressTable kCompress{};
 
 /// The lanes of `value` selected by mask, moved to the front (the other lanes hold copies, to be
-/// overwritten later), stored as four doubles at `to`.
+/// overwritten later), stored as four doubles at `to`. All four selected: a plain store.
 inline void compress_store(double* to, unsigned mask, __m256d value) noexcept {
+  if (mask == 0xfu) return _mm256_storeu_pd(to, value);
   const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.wide[mask].data()));
   _mm256_storeu_pd(to, _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(value), index)));
 }
 /// The same for four 32-bit values, stored as four std::uint32_t at `to`.
 inline void compress_store(std::uint32_t* to, unsigned mask, __m128i value) noexcept {
+  if (mask == 0xfu) return _mm_storeu_si128(reinterpret_cast<__m128i*>(to), value);
   const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompress.narrow[mask].data()));
   const __m256i moved = _mm256_permutevar8x32_epi32(_mm256_zextsi128_si256(value), index);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(to), _mm256_castsi256_si128(moved));

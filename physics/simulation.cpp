@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -673,6 +674,7 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
+    batch.count = count;
     return std::min(e, end);
   }
 #elif defined(__AVX2__) && !defined(__AVX512F__)
@@ -685,7 +687,8 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
   if (small) {
     constexpr std::uint32_t kPrefetchAhead = 64;
     const double* const xs = x->data();  // the caller has entries, so balls
-    for (; e < end && batch.count <= PairBatch::kSize - 4; e += 4) {
+    int count = batch.count;  // a local: the lane stores (std::uint32_t) may alias the member (int)
+    for (; e < end && count <= PairBatch::kSize - 4; e += 4) {
       const std::uint32_t lanes = std::min<std::uint32_t>(4, end - e);
       const __m128i lane_mask = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(lanes)), _mm_setr_epi32(0, 1, 2, 3));
       const __m128i ek = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(e)), _mm_setr_epi32(0, 1, 2, 3));
@@ -709,7 +712,7 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       const __m256d reach = _mm256_add_pd(ri, rj);
       const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &
                                ((1u << lanes) - 1u);
-      const int k = batch.count;
+      const int k = count;
       four::compress_store(batch.entry.data() + k, touches, ek);
       four::compress_store(batch.row.data() + k, touches, i4);
       four::compress_store(batch.partner.data() + k, touches, j4);
@@ -718,10 +721,20 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       four::compress_store(batch.dz.data() + k, touches, dz);
       four::compress_store(batch.ri.data() + k, touches, ri);
       four::compress_store(batch.rj.data() + k, touches, rj);
-      batch.count += std::popcount(touches);
-      for (std::uint32_t lane = 0; lane < lanes; ++lane)
-        if (!(touches >> lane & 1u) & (touching[e + lane] != 0)) end_contact(e + lane);
+      count += std::popcount(touches);
+      unsigned was = 0;  // bit per lane: the entry touched in the previous step
+      if (lanes == 4) {
+        std::uint32_t bytes;
+        std::memcpy(&bytes, touching + e, sizeof bytes);
+        const __m128i apart = _mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(bytes)), _mm_setzero_si128());
+        was = ~static_cast<unsigned>(_mm_movemask_epi8(apart)) & 0xfu;
+      } else {
+        for (std::uint32_t lane = 0; lane < lanes; ++lane) was |= static_cast<unsigned>(touching[e + lane] != 0) << lane;
+      }
+      for (unsigned ended = was & ~touches; ended; ended &= ended - 1)
+        end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
+    batch.count = count;
     return std::min(e, end);
   }
 #endif
