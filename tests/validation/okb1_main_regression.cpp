@@ -4,8 +4,10 @@
 /// the windows), helicoid sector pressures, and the energy ledger at the end (residual, slip, shaft
 /// work), and the servo cover's position.
 ///
-/// The stored file is written only by scripts/regenerate_regression.sh (which runs this test with
-/// PRESSDEM_REGENERATE_REGRESSION set to the file's path); review its diff like code.
+/// The stored file is written only by scripts/regenerate_regression.sh, which runs this test with
+/// PRESSDEM_REGENERATE_REGRESSION set to the file's path (new figures, from this build alone), or with
+/// PRESSDEM_REGRESSION_ADD_BUILD (this build joins the builds that reproduce the stored figures bit for
+/// bit, which it must do); review its diff like code.
 ///
 /// Tolerance. DEM is chaotic, and this scene strongly so: the structured fill starts in unstable
 /// stacked positions, which amplify a disturbance at about sqrt(g / r) = 50 /s. Measured on this scene
@@ -19,12 +21,13 @@
 /// 0.046, 0.139, 0.0107, 0.020, 0.0098, 0.087, 0.022: the cover pressures by four times the spread of
 /// the seven trials, so their loose tolerance is 0.025, not 0.01. So a tolerance on aggregates
 /// that survives a round-off change cannot see a 10 % physics change in a 0.5 s run. Hence two tiers:
-///  - the same build (compiler, instruction set, C library: build_fingerprint() below, stored with the
-///    figures): the run is bit-reproducible (the engine's trajectory does not depend on the thread
-///    count, and the run uses one thread), so every figure must match within 1e-9 of its largest
-///    magnitude. Any change of the engine that alters round-off fails here: regenerate the file with
-///    the script if the change is intended, and review the diff;
-///  - another build (where -march=native or another compiler changes the round-off): only the loose
+///  - a build listed with the figures (compiler, instruction set, C library: build_fingerprint()
+///    below; every listed build reproduced the figures bit for bit): the run is bit-reproducible (the
+///    engine's trajectory does not depend on the thread count, and the run uses one thread), so every
+///    figure must match within 1e-9 of its largest magnitude. Any change of the engine that alters
+///    round-off fails here: regenerate the file with the script if the change is intended, and review
+///    the diff;
+///  - another build (where -march=native or another compiler may change the round-off): only the loose
 ///    tolerances of kLoose below, about twice the spread a round-off change produces, so gross breakage
 ///    (a lost wall, a pressure off by a third, an empty sector map) is caught; the test warns that the
 ///    exact comparison was skipped.
@@ -114,12 +117,13 @@ Figures measure() {
   return f;
 }
 
-void write_json(const std::string& path, const Figures& f) {
+void write_json(const std::string& path, const std::vector<std::string>& builds, const Figures& f) {
   std::ofstream out(path);
   REQUIRE(out.good());
   out << "{\n  \"scene\": \"configs/okb1_main.yaml, duration 0.5 s, window_steps 1000, 1 thread\",\n"
-      << "  \"build\": \"" << build_fingerprint() << "\",\n"
-      << "  \"units\": \"cover_pressure, casing_pressure, sector_pressure Pa; heat_rate W; residual, slip, shaft_work J; "
+      << "  \"builds\": [";
+  for (std::size_t k = 0; k < builds.size(); ++k) out << (k ? ",\n             \"" : "\"") << builds[k] << "\"";
+  out << "],\n  \"units\": \"cover_pressure, casing_pressure, sector_pressure Pa; heat_rate W; residual, slip, shaft_work J; "
          "servo_position m\",\n  \"figures\": {\n";
   std::size_t n = 0;
   for (const auto& [name, values] : f) {
@@ -134,9 +138,10 @@ void write_json(const std::string& path, const Figures& f) {
   out << "  }\n}\n";
 }
 
-Figures read_json(const std::string& path, std::string& build) {
+/// The stored figures and the builds that reproduce them bit for bit.
+Figures read_json(const std::string& path, std::vector<std::string>& builds) {
   const YAML::Node root = YAML::LoadFile(path);  // JSON is YAML
-  build = root["build"].as<std::string>();
+  builds = root["builds"].as<std::vector<std::string>>();
   Figures f;
   for (const auto& item : root["figures"]) f[item.first.as<std::string>()] = item.second.as<std::vector<double>>();
   return f;
@@ -148,16 +153,28 @@ TEST_CASE("okb1_main regression: 0.5 s of the main scene reproduces the stored f
   const std::string stored = std::string(PRESSDEM_SOURCE_DIR) + "/tests/validation/okb1_main_regression.json";
   const Figures got = measure();
   if (const char* target = std::getenv("PRESSDEM_REGENERATE_REGRESSION")) {
-    write_json(target, got);
+    write_json(target, {build_fingerprint()}, got);
     WARN("wrote " << target);
     return;
   }
-  std::string stored_build;
-  const Figures expected = read_json(stored, stored_build);
-  const bool same_build = stored_build == build_fingerprint();
-  if (!same_build)
-    WARN("the stored figures come from another build (" << stored_build << "; this one: " << build_fingerprint()
-                                                        << "): compared with the loose tolerances only");
+  std::vector<std::string> builds;
+  const Figures expected = read_json(stored, builds);
+  const bool same_build = std::find(builds.begin(), builds.end(), build_fingerprint()) != builds.end();
+  if (const char* target = std::getenv("PRESSDEM_REGRESSION_ADD_BUILD")) {
+    INFO("this build (" << build_fingerprint() << ") does not reproduce the stored figures bit for bit, so it "
+                        << "cannot join their builds: regenerate the figures instead if the change is intended");
+    REQUIRE(got == expected);
+    if (!same_build) builds.push_back(build_fingerprint());
+    write_json(target, builds, expected);
+    WARN("wrote " << target);
+    return;
+  }
+  if (!same_build) {
+    std::string listed;
+    for (const std::string& b : builds) listed += (listed.empty() ? "" : "; ") + b;
+    WARN("the stored figures come from other builds (" << listed << "; this one: " << build_fingerprint()
+                                                       << "): compared with the loose tolerances only");
+  }
   REQUIRE(expected.size() == got.size());
   for (const auto& [name, want] : expected) {
     REQUIRE(got.count(name) == 1);
