@@ -9,7 +9,9 @@
 #   REPEAT        runs per rank/thread count for the bed and for pressdem's press (default 5)
 #   PRESS_REPEAT  LIGGGHTS runs per rank count (default 1: each is a whole fill, about 4 minutes)
 # environment: BUILD=build (pressdem build folder), SKIP_BED=1 or SKIP_PRESS=1 to leave a part out,
-#   PRESS_STEPS=2000 (timed steps of both press runs), OUT=FILE (default build-peers/same_run.jsonl)
+#   PRESS_STEPS=2000 (timed steps of both press runs), OUT=FILE (default build-peers/same_run.jsonl),
+#   OMP_PROC_BIND=close and OMP_PLACES=cores for pressdem (its threads bound to cores, as mpirun binds
+#   the peers' ranks)
 #
 # Writes every JSON line of every run to OUT, prints the medians side by side with the ratios.
 set -euo pipefail
@@ -29,6 +31,9 @@ die() { echo "same_run.sh: $*" >&2; exit 1; }
 for exe in bed_throughput press_throughput; do
   [[ -x "$build/bench/$exe" ]] || die "$build/bench/$exe not built (run ./run.sh or bash scripts/setup.sh first)"
 done
+# mpirun binds the peers' ranks to cores (--report-bindings shows it); pressdem's threads are bound
+# the same way (OpenMP's standard variables; set them to override).
+bind=(env OMP_PROC_BIND="${OMP_PROC_BIND:-close}" OMP_PLACES="${OMP_PLACES:-cores}")
 mkdir -p "$(dirname "$out")"
 : > "$out"
 echo "# same run on $(hostname), $(nproc) cores, $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out" >&2
@@ -39,7 +44,7 @@ if [[ -z "${SKIP_BED:-}" ]]; then
     for n in 1 2; do
       echo "# bed round $i, $n: LAMMPS, then pressdem" >&2
       RANKS="$n" "$here/run_lammps_bed.sh" "" 1 2>/dev/null | grep -v '"summary"' | tee -a "$out" >&2
-      "$build/bench/bed_throughput" 20 20 50 1 2000 "$n" | grep '^{' | tee -a "$out" >&2
+      "${bind[@]}" "$build/bench/bed_throughput" 20 20 50 1 2000 "$n" | grep '^{' | tee -a "$out" >&2
     done
   done
 fi
@@ -47,7 +52,7 @@ if [[ -z "${SKIP_PRESS:-}" ]]; then
   echo "# press 2 mm: LIGGGHTS" >&2
   "$here/run_liggghts_press.sh" "$steps" "$press_repeat" | tee -a "$out" >&2
   echo "# press 2 mm: pressdem" >&2
-  "$build/bench/press_throughput" "$root/configs/press_2mm.yaml" 500 "$steps" "$repeat" | grep '^{' | tee -a "$out" >&2
+  "${bind[@]}" "$build/bench/press_throughput" "$root/configs/press_2mm.yaml" 500 "$steps" "$repeat" | grep '^{' | tee -a "$out" >&2
 fi
 echo "# done $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out" >&2
 
