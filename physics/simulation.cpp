@@ -587,7 +587,9 @@ void Simulation::compute_pair_contacts_as() {
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     pair_batches_.resize(omp_get_max_threads());
   const bool observed = initialised_ && observer_ != nullptr;
-#pragma omp parallel for schedule(static)
+  // Regions handed out one at a time: a thread whose core runs slower in this step (another tenant
+  // on a shared host) takes fewer regions. A region's results do not depend on its thread.
+#pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     PairBatch& batch = pair_batches_[omp_get_thread_num()];
     if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
