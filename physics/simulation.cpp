@@ -714,16 +714,18 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       const __m256d reach = _mm256_add_pd(ri, rj);
       const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &
                                ((1u << lanes) - 1u);
-      const int k = count;
-      four::compress_store(batch.entry.data() + k, touches, ek);
-      four::compress_store(batch.row.data() + k, touches, i4);
-      four::compress_store(batch.partner.data() + k, touches, j4);
-      four::compress_store(batch.dx.data() + k, touches, dx);
-      four::compress_store(batch.dy.data() + k, touches, dy);
-      four::compress_store(batch.dz.data() + k, touches, dz);
-      four::compress_store(batch.ri.data() + k, touches, ri);
-      four::compress_store(batch.rj.data() + k, touches, rj);
-      count += std::popcount(touches);
+      if (touches != 0) {  // none touch: most groups of a loose packing (the 2 mm press) store nothing
+        const int k = count;
+        four::compress_store(batch.entry.data() + k, touches, ek);
+        four::compress_store(batch.row.data() + k, touches, i4);
+        four::compress_store(batch.partner.data() + k, touches, j4);
+        four::compress_store(batch.dx.data() + k, touches, dx);
+        four::compress_store(batch.dy.data() + k, touches, dy);
+        four::compress_store(batch.dz.data() + k, touches, dz);
+        four::compress_store(batch.ri.data() + k, touches, ri);
+        four::compress_store(batch.rj.data() + k, touches, rj);
+        count += std::popcount(touches);
+      }
       unsigned was = 0;  // bit per lane: the entry touched in the previous step
       if (lanes == 4) {
         std::uint32_t bytes;
