@@ -92,8 +92,8 @@ struct LinearContactLaw {
   /// The law's first stage: splits the relative velocity into its normal rate c.vn and tangential
   /// part (c.vx .. c.vz, in place) and rotates the shear history into the current tangent plane
   /// keeping its length (objectivity; c.sx .. c.sz, in place). A batch may run the two stages as two
-  /// loops over its lanes: each loop's chain of divisions and square roots is then short enough for
-  /// the processor to overlap several lanes' chains, and every value rounds as in apply().
+  /// loops over its lanes, each with a shorter chain of divisions and square roots (PairBatch's law
+  /// took 15 % less time so on the AVX2 machine of docs/performance.md); every value rounds as in apply().
   [[gnu::always_inline]] inline void split_motion(ContactLane& c) const noexcept {
     const double vn = c.vx * c.nx + c.vy * c.ny + c.vz * c.nz;
     c.vn = vn;
