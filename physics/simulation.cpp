@@ -501,7 +501,18 @@ void Simulation::compute_wall_contacts() {
       batch.count = 0;
     };
     // Only balls with wall candidates: the others keep the zero force that the kick left them.
+    // A few balls ahead, their wall histories (three cache lines each) and motion are requested:
+    // the balls near walls lie scattered through the storage order.
+    constexpr std::uint32_t kAhead = 8;
     for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
+      if (c + kAhead < wall_ball_start_[b + 1]) {
+        const std::uint32_t next = wall_balls_[c + kAhead];
+        const char* const slots = reinterpret_cast<const char*>(p.wall_history[next].data());
+        for (std::size_t line = 0; line < sizeof(WallHistory); line += 64) __builtin_prefetch(slots + line);
+        __builtin_prefetch(p.position[next].data());
+        __builtin_prefetch(p.velocity[next].data());
+        __builtin_prefetch(p.omega[next].data());
+      }
       const std::uint32_t i = wall_balls_[c];
       std::uint32_t mask = wall_candidates_[i];
       WallHistory& history = p.wall_history[i];
