@@ -687,7 +687,6 @@ std::uint32_t Simulation::take_touching(std::uint32_t first, std::uint32_t end, 
       for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
-    batch.count = count;
     return std::min(e, end);
   }
 #elif defined(__AVX2__) && !defined(__AVX512F__)
