@@ -44,3 +44,16 @@ if(PRESSDEM_AVX2_ONLY)
     LABELS unit
     LIBS pressdem_physics)
 endif()
+
+## The instruction-set paths that -march=native leaves out on this machine: physics/simulation.cpp
+## (with the pair batch, flat_components.hpp and four_lanes.hpp) checked by the compiler, syntax and
+## templates only, for an AVX-512 target and for an AVX2-only one, so that an edit made on one machine
+## kind cannot break the other's build unseen.
+get_target_property(pressdem_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(TRANSFORM pressdem_eigen_dirs PREPEND "-I")
+foreach(isa icelake-server haswell)
+  add_test(NAME unit_compiles_for_${isa}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
+            ${pressdem_eigen_dirs} ${CMAKE_SOURCE_DIR}/physics/simulation.cpp)
+  set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
+endforeach()
