@@ -244,6 +244,7 @@ struct alignas(64) PairBatch {
       ny[k] = uy;
       nz[k] = uz;
       depth[k] = overlap;
+      smaller_radius[k] = std::min(ri[k], rj[k]);
       arm_i[k] = ai;
       arm_j[k] = aj;
       vx[k] = c.vx;
@@ -280,7 +281,6 @@ struct alignas(64) PairBatch {
       normal_force[k] = c.normal_force;
       slip[k] = c.slip_energy;
       stored[k] = c.stored_energy;
-      smaller_radius[k] = std::min(ri[k], rj[k]);
     }
     // The largest overlap fraction, without a division per lane where every lane has the same
     // smaller radius r: a division by r rounds monotonically, so the largest of the rounded
