@@ -169,8 +169,9 @@ class Simulation {
   void compute_pair_region(std::size_t r, PairBatch& batch, BlockSums& s);
   /// The pair filter: appends the list entries from `first` on that touch to batch (entry, row,
   /// partner, dx .. dz, ri, rj), in list order, until the batch has no room for one more group of
-  /// entries (eight with AVX-512, four with AVX2, one otherwise) or the entries end at `end`, and returns the first entry not looked at; clears the history and record
-  /// of the entries that touched and are now apart. Eight entries at a time with AVX-512, four with
+  /// entries (eight with AVX-512, four with AVX2, one otherwise) or the entries end at `end`, and
+  /// returns the first entry not looked at; clears the history and record of the entries that
+  /// touched and are now apart. Eight entries at a time with AVX-512, four with
   /// AVX2 only, one at a time otherwise or unless small: the particle count fits an int32 (the AVX-512
   /// gathers' ball indices; entry indices travel as 32-bit lanes, any uint32 value).
   template <bool Viscous>

@@ -53,7 +53,7 @@ get_target_property(pressdem_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTOR
 list(TRANSFORM pressdem_eigen_dirs PREPEND "-I")
 foreach(isa icelake-server haswell)
   add_test(NAME unit_compiles_for_${isa}
-    COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
             ${pressdem_eigen_dirs} ${CMAKE_SOURCE_DIR}/physics/simulation.cpp)
   set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
 endforeach()
