@@ -598,13 +598,19 @@ void Simulation::compute_pair_contacts_as() {
   if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     pair_batches_.resize(omp_get_max_threads());
   const bool observed = initialised_ && observer_ != nullptr;
-  // Regions handed out one at a time: a thread whose core runs slower in this step (another tenant
-  // on a shared host) takes fewer regions. A region's results do not depend on its thread.
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t r = 0; r < kPairRegions; ++r) {
-    PairBatch& batch = pair_batches_[omp_get_thread_num()];
-    if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
-    else compute_pair_region<Viscous, false>(r, batch, sums[r]);
+  // Each thread takes the regions of its own share first, the balls that its block loops move, and
+  // then the others' last ones: a thread whose core runs slower in this step (another tenant on a
+  // shared host) takes fewer regions. A region's results do not depend on its thread.
+  pair_queue_.reset(kPairRegions, omp_get_max_threads());
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    PairBatch& batch = pair_batches_[t];
+    for (std::int64_t next; (next = pair_queue_.next(t)) >= 0;) {
+      const std::size_t r = static_cast<std::size_t>(next);
+      if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
+      else compute_pair_region<Viscous, false>(r, batch, sums[r]);
+    }
   }
   pair_spring_energy_ = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {

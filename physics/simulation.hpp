@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/affine_queue.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particle_store.hpp"
 #include "core/time_step.hpp"
@@ -241,6 +242,7 @@ class Simulation {
   std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
+  AffineQueue pair_queue_;                      ///< hands the pair regions out to the threads
   std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner

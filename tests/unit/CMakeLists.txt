@@ -57,3 +57,9 @@ foreach(isa icelake-server haswell)
             ${pressdem_eigen_dirs} ${CMAKE_SOURCE_DIR}/physics/simulation.cpp)
   set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
 endforeach()
+
+pressdem_add_test(unit_affine_queue
+  SOURCES test_affine_queue.cpp
+  LABELS unit
+  LIBS pressdem_core OpenMP::OpenMP_CXX)
+set_tests_properties(unit_affine_queue PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
