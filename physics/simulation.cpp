@@ -177,8 +177,10 @@ void Simulation::kick_drift_and_measure() {
     dashpot_force_.resize(n);
     dashpot_torque_.resize(n);
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
+  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
+#pragma omp parallel
+  for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
+    const std::size_t b = static_cast<std::size_t>(next);
     const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
     if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
     else drift_balls<Move, false>(begin, end, position_sums_[b]);
@@ -453,8 +455,10 @@ void Simulation::compute_wall_contacts() {
     wall_batches_.resize(omp_get_max_threads());
   const bool viscous_law = law.viscous_ratio > 0.0;
 
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < blocks; ++b) {
+  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
+#pragma omp parallel
+  for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
+    const std::size_t b = static_cast<std::size_t>(next);
     const int lane = static_cast<int>(b);
     BlockSums s;
     WallLoad* block_loads = loads.data() + b * nw;
@@ -1087,6 +1091,7 @@ void Simulation::gather_and_finish_as(bool kick) {
   const double dt = config_.dt;
   const double quarter_dt2 = 0.25 * dt * dt;
 
+  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
 #pragma omp parallel
   {
     // The balls with records from earlier pair regions first: gravity and the records are added in
@@ -1114,8 +1119,8 @@ void Simulation::gather_and_finish_as(bool kick) {
         dashpot_torque_[i] = md;
       }
     }
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < blocks; ++b) {
+    for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
+      const std::size_t b = static_cast<std::size_t>(next);
       const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
       if (kick) finish_balls<Model, true>(begin, end, sums[b]);
       else finish_balls<Model, false>(begin, end, sums[b]);

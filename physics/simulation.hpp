@@ -243,6 +243,7 @@ class Simulation {
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   AffineQueue pair_queue_;                      ///< hands the pair regions out to the threads
+  AffineQueue block_queue_;                     ///< hands the reduction blocks out to the threads
   std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
   std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
