@@ -179,8 +179,7 @@ void Simulation::kick_drift_and_measure() {
   }
   block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
 #pragma omp parallel
-  for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
-    const std::size_t b = static_cast<std::size_t>(next);
+  block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
     const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
     if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
     else drift_balls<Move, false>(begin, end, position_sums_[b]);
@@ -188,7 +187,7 @@ void Simulation::kick_drift_and_measure() {
       std::fill(dashpot_force_.begin() + begin, dashpot_force_.begin() + end, Vec3::Zero());
       std::fill(dashpot_torque_.begin() + begin, dashpot_torque_.begin() + end, Vec3::Zero());
     }
-  }
+  });
   largest_move2_ = built ? 0.0 : INFINITY;
   for (const PositionSums& s : position_sums_) largest_move2_ = std::max(largest_move2_, s.moved2);
 }
@@ -457,8 +456,7 @@ void Simulation::compute_wall_contacts() {
 
   block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
 #pragma omp parallel
-  for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
-    const std::size_t b = static_cast<std::size_t>(next);
+  block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
     const int lane = static_cast<int>(b);
     BlockSums s;
     WallLoad* block_loads = loads.data() + b * nw;
@@ -560,7 +558,7 @@ void Simulation::compute_wall_contacts() {
     }
     book();
     sums[b] = s;
-  }
+  });
 
   for (WallLoad& l : wall_loads_) {
     const double work = l.work;
@@ -610,11 +608,10 @@ void Simulation::compute_pair_contacts_as() {
   {
     const int t = omp_get_thread_num();
     PairBatch& batch = pair_batches_[t];
-    for (std::int64_t next; (next = pair_queue_.next(t)) >= 0;) {
-      const std::size_t r = static_cast<std::size_t>(next);
+    pair_queue_.for_each_taken(t, [&](std::size_t r) {
       if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
       else compute_pair_region<Viscous, false>(r, batch, sums[r]);
-    }
+    });
   }
   pair_spring_energy_ = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {
@@ -1119,8 +1116,7 @@ void Simulation::gather_and_finish_as(bool kick) {
         dashpot_torque_[i] = md;
       }
     }
-    for (std::int64_t next; (next = block_queue_.next(omp_get_thread_num())) >= 0;) {
-      const std::size_t b = static_cast<std::size_t>(next);
+    block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
       const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
       if (kick) finish_balls<Model, true>(begin, end, sums[b]);
       else finish_balls<Model, false>(begin, end, sums[b]);
@@ -1131,7 +1127,7 @@ void Simulation::gather_and_finish_as(bool kick) {
           if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
                 p.force[i].allFinite() && p.torque[i].allFinite()))
             s.nonfinite = p.id[i];
-    }
+    });
   }
   BlockSums total;
   double potential = 0.0;  // J, - sum m g.x

@@ -11,10 +11,11 @@
 using pressdem::AffineQueue;
 
 namespace {
+using Items = std::vector<std::size_t>;
 /// The items that thread t takes when it runs alone, in the order it takes them.
-std::vector<std::int64_t> drain(AffineQueue& q, int t) {
-  std::vector<std::int64_t> taken;
-  for (std::int64_t i; (i = q.next(t)) >= 0;) taken.push_back(i);
+Items drain(AffineQueue& q, int t) {
+  Items taken;
+  q.for_each_taken(t, [&](std::size_t item) { taken.push_back(item); });
   return taken;
 }
 }  // namespace
@@ -22,22 +23,22 @@ std::vector<std::int64_t> drain(AffineQueue& q, int t) {
 TEST_CASE("a lone thread takes its own share from the front, then the next shares' from their back") {
   AffineQueue q;
   q.reset(10, 3);  // shares [0, 3), [3, 6), [6, 10)
-  CHECK(drain(q, 1) == std::vector<std::int64_t>{3, 4, 5, 9, 8, 7, 6, 2, 1, 0});
+  CHECK(drain(q, 1) == Items{3, 4, 5, 9, 8, 7, 6, 2, 1, 0});
   CHECK(q.next(0) == -1);
   q.reset(10, 3);  // a reset hands everything out again
-  CHECK(drain(q, 0) == std::vector<std::int64_t>{0, 1, 2, 5, 4, 3, 9, 8, 7, 6});
+  CHECK(drain(q, 0) == Items{0, 1, 2, 5, 4, 3, 9, 8, 7, 6});
 }
 
 TEST_CASE("a thread beyond the shares (a larger team) takes the shares from their back") {
   AffineQueue q;
   q.reset(4, 2);  // shares [0, 2), [2, 4); thread 5 looks at share (5 + 1) % 2 = 0 first
-  CHECK(drain(q, 5) == std::vector<std::int64_t>{1, 0, 3, 2});
+  CHECK(drain(q, 5) == Items{1, 0, 3, 2});
 }
 
 TEST_CASE("more shares than items: the empty shares are passed over") {
   AffineQueue q;
   q.reset(2, 5);  // shares [0, 0), [0, 0), [0, 1), [1, 1), [1, 2)
-  CHECK(drain(q, 0) == std::vector<std::int64_t>{0, 1});
+  CHECK(drain(q, 0) == Items{0, 1});
 }
 
 TEST_CASE("two threads taking at once get every item once") {
@@ -50,10 +51,10 @@ TEST_CASE("two threads taking at once get every item once") {
 #pragma omp parallel num_threads(2)
     {
       const int t = omp_get_thread_num();
-      for (std::int64_t i; (i = q.next(t)) >= 0;) {
-        taken_by[static_cast<std::size_t>(i)] = t;  // each item written by one thread only
+      q.for_each_taken(t, [&](std::size_t item) {
+        taken_by[item] = t;  // each item written by one thread only
         ++count[static_cast<std::size_t>(t)];
-      }
+      });
     }
     INFO("shares " << shares);
     CHECK(count[0] + count[1] == kItems);
