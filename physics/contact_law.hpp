@@ -95,20 +95,35 @@ struct LinearContactLaw {
   /// loops over its lanes, each with a shorter chain of divisions and square roots (PairBatch's law
   /// took 15 % less time so on the AVX2 machine of docs/performance.md); every value rounds as in apply().
   [[gnu::always_inline]] inline void split_motion(ContactLane& c) const noexcept {
+    double old_len2, new_len2;
+    project_motion(c, old_len2, new_len2);
+    const double rescale = history_rescale(old_len2, new_len2);
+    c.sx *= rescale;
+    c.sy *= rescale;
+    c.sz *= rescale;
+  }
+  /// split_motion() up to its square root: the tangential velocity and vn as there, the history
+  /// projected onto the tangent plane (c.sx .. c.sz, not yet rescaled), and its squared length
+  /// before (old_len2) and after (new_len2) the projection (m^2). A batch may take the rescaling,
+  /// a division and a square root, in a loop of its own.
+  [[gnu::always_inline]] inline void project_motion(ContactLane& c, double& old_len2, double& new_len2) const noexcept {
     const double vn = c.vx * c.nx + c.vy * c.ny + c.vz * c.nz;
     c.vn = vn;
     c.vx -= vn * c.nx;
     c.vy -= vn * c.ny;
     c.vz -= vn * c.nz;
 
-    const double old_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
+    old_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
     const double sn = old_len2 > 0.0 ? c.sx * c.nx + c.sy * c.ny + c.sz * c.nz : 0.0;
-    double rx = c.sx - sn * c.nx, ry = c.sy - sn * c.ny, rz = c.sz - sn * c.nz;
-    const double new_len2 = rx * rx + ry * ry + rz * rz;
-    const double rescale = old_len2 > 0.0 && new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
-    c.sx = rx * rescale;
-    c.sy = ry * rescale;
-    c.sz = rz * rescale;
+    c.sx -= sn * c.nx;
+    c.sy -= sn * c.ny;
+    c.sz -= sn * c.nz;
+    new_len2 = c.sx * c.sx + c.sy * c.sy + c.sz * c.sz;
+  }
+  /// The factor (-) that gives the projected history its old length back (objectivity): 1 when
+  /// either length is 0.
+  static double history_rescale(double old_len2, double new_len2) noexcept {
+    return old_len2 > 0.0 && new_len2 > 0.0 ? std::sqrt(old_len2 / new_len2) : 1.0;
   }
 
   /// The law's second stage, on a lane that split_motion() has prepared: the normal force, the

@@ -104,6 +104,8 @@ struct alignas(64) PairBatch {
   Lanes dfx, dfy, dfz;                     ///< dashpot part of f (N), viscous law only
   Lanes dtix, dtiy, dtiz, dtjx, dtjy, dtjz;///< its torques on i and j (N m), viscous law only
   Lanes normal_force, slip, stored;        ///< N, J (slip work of the step), J (spring energy)
+  Lanes distance, inverse_distance;        ///< |x_i - x_j| (m) and its inverse (1/m), from evaluate()'s first loop
+  Lanes old_length2, new_length2;          ///< the history's squared length before and after its projection (m^2)
   Lanes depth;                             ///< overlap r_i + r_j - |x_i - x_j| (m)
   Lanes smaller_radius;                    ///< min(r_i, r_j) (m)
   // Over all lanes, from evaluate().
@@ -221,8 +223,12 @@ struct alignas(64) PairBatch {
   void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
     const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loops vectorise
     for (int k = 0; k < count; ++k) {
-      const double dist = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
-      const double inv_dist = 1.0 / dist;
+      distance[k] = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
+      inverse_distance[k] = 1.0 / distance[k];
+    }
+    for (int k = 0; k < count; ++k) {
+      const double dist = distance[k];
+      const double inv_dist = inverse_distance[k];
       const double ux = dx[k] * inv_dist, uy = dy[k] * inv_dist, uz = dz[k] * inv_dist;
       const double overlap = ri[k] + rj[k] - dist;
       const double ai = ri[k] - 0.5 * overlap, aj = rj[k] - 0.5 * overlap;
@@ -239,7 +245,7 @@ struct alignas(64) PairBatch {
                     sx[k],
                     sy[k],
                     sz[k]};
-      law.split_motion(c);
+      law.project_motion(c, old_length2[k], new_length2[k]);
       nx[k] = ux;
       ny[k] = uy;
       nz[k] = uz;
@@ -254,6 +260,12 @@ struct alignas(64) PairBatch {
       sx[k] = c.sx;
       sy[k] = c.sy;
       sz[k] = c.sz;
+    }
+    for (int k = 0; k < count; ++k) {
+      const double rescale = LinearContactLaw::history_rescale(old_length2[k], new_length2[k]);
+      sx[k] *= rescale;
+      sy[k] *= rescale;
+      sz[k] *= rescale;
     }
     for (int k = 0; k < count; ++k) {
       const double ux = nx[k], uy = ny[k], uz = nz[k], ai = arm_i[k], aj = arm_j[k];
