@@ -964,49 +964,51 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
       const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i));
       const __m128i next = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i + 1));
       const __m256d alone = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpeq_epi32(here, next)));
-      const four::Flat weight = four::spread(_mm256_and_pd(alone, m4));
-      const four::Flat m = four::spread(m4), im = four::spread(im4), ii = four::spread(ii4);
-      const four::Flat half_inertia = four::spread(_mm256_div_pd(set(0.5), ii4));
-      four::Flat f = four::load(force + c0), tq = four::load(torque + c0);
-      four::Flat v = four::load(velocity + c0), w = four::load(omega + c0);
+      const __m256d weight4 = _mm256_and_pd(alone, m4), half_inertia4 = _mm256_div_pd(set(0.5), ii4);
+      // One third of the balls' components at a time (part p: components 4 p .. 4 p + 3 of the
+      // four balls), loaded and stored within the part, so that few values stay live across parts.
       for (int p = 0; p < 3; ++p) {
-        f.part[p] = _mm256_fmadd_pd(weight.part[p], gravity.part[p], f.part[p]);
+        auto spread = [p](__m256d per_ball) { return four::spread(per_ball).part[p]; };
+        const __m256d m = spread(m4), im = spread(im4), ii = spread(ii4);
+        const std::size_t c = c0 + 4 * static_cast<std::size_t>(p);
+        __m256d f = _mm256_loadu_pd(force + c), tq = _mm256_loadu_pd(torque + c);
+        __m256d v = _mm256_loadu_pd(velocity + c), w = _mm256_loadu_pd(omega + c);
+        f = _mm256_fmadd_pd(spread(weight4), gravity.part[p], f);
         if constexpr (Model != Damping::none) {
           __m256d fd, md;
           if constexpr (Model == Damping::local) {
             const __m256d magnitude_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffff));
-            fd = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, f.part[p])), v.part[p]);
-            md = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, tq.part[p])), w.part[p]);
-            f.part[p] = _mm256_add_pd(f.part[p], fd);
-            tq.part[p] = _mm256_add_pd(tq.part[p], md);
+            fd = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, f)), v);
+            md = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, tq)), w);
+            f = _mm256_add_pd(f, fd);
+            tq = _mm256_add_pd(tq, md);
           } else {
-            fd = _mm256_loadu_pd(dashpot_f + c0 + 4 * p);
-            md = _mm256_loadu_pd(dashpot_t + c0 + 4 * p);
+            fd = _mm256_loadu_pd(dashpot_f + c);
+            md = _mm256_loadu_pd(dashpot_t + c);
           }
-          back = _mm256_fmadd_pd(fd, v.part[p], _mm256_fmadd_pd(md, w.part[p], back));
-          const __m256d v_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), im.part[p]), f.part[p], v.part[p]);
-          const __m256d w_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), ii.part[p]), tq.part[p], w.part[p]);
+          back = _mm256_fmadd_pd(fd, v, _mm256_fmadd_pd(md, w, back));
+          const __m256d v_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), im), f, v);
+          const __m256d w_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), ii), tq, w);
           forward = _mm256_fmadd_pd(fd, v_next, _mm256_fmadd_pd(md, w_next, forward));
         }
         if constexpr (Kick) {
-          v.part[p] = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), im.part[p]), f.part[p], v.part[p]);
-          w.part[p] = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), ii.part[p]), tq.part[p], w.part[p]);
+          v = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), im), f, v);
+          w = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), ii), tq, w);
         }
-        const __m256d a = _mm256_mul_pd(im.part[p], f.part[p]), alpha_rot = _mm256_mul_pd(ii.part[p], tq.part[p]);
+        const __m256d a = _mm256_mul_pd(im, f), alpha_rot = _mm256_mul_pd(ii, tq);
         const __m256d q = set(quarter_dt2);
-        kt = _mm256_fmadd_pd(_mm256_mul_pd(set(0.5), m.part[p]),
-                             _mm256_fnmadd_pd(_mm256_mul_pd(q, a), a, _mm256_mul_pd(v.part[p], v.part[p])), kt);
-        kr = _mm256_fmadd_pd(half_inertia.part[p],
-                             _mm256_fnmadd_pd(_mm256_mul_pd(q, alpha_rot), alpha_rot, _mm256_mul_pd(w.part[p], w.part[p])), kr);
-        correction = _mm256_fmadd_pd(_mm256_mul_pd(set(2.0), m.part[p]), _mm256_mul_pd(a, gravity.part[p]), correction);
+        kt = _mm256_fmadd_pd(_mm256_mul_pd(set(0.5), m), _mm256_fnmadd_pd(_mm256_mul_pd(q, a), a, _mm256_mul_pd(v, v)), kt);
+        kr = _mm256_fmadd_pd(spread(half_inertia4),
+                             _mm256_fnmadd_pd(_mm256_mul_pd(q, alpha_rot), alpha_rot, _mm256_mul_pd(w, w)), kr);
+        correction = _mm256_fmadd_pd(_mm256_mul_pd(set(2.0), m), _mm256_mul_pd(a, gravity.part[p]), correction);
+        _mm256_storeu_pd(force + c, f);
+        _mm256_storeu_pd(torque + c, tq);
+        if constexpr (Kick) {
+          _mm256_storeu_pd(velocity + c, v);
+          _mm256_storeu_pd(omega + c, w);
+        }
       }
       correction = _mm256_fnmadd_pd(set(g2), m4, correction);
-      four::store(force + c0, f);
-      four::store(torque + c0, tq);
-      if constexpr (Kick) {
-        four::store(velocity + c0, v);
-        four::store(omega + c0, w);
-      }
     }
     kinetic_t = four::sum(kt);
     kinetic_r = four::sum(kr);
