@@ -216,9 +216,11 @@ struct alignas(64) PairBatch {
     }
   }
 
-  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0. Two loops over the lanes, the
-  /// law's two stages (LinearContactLaw::split_motion, spring_forces): the geometry and the history's
-  /// rotation, then the forces, each value rounded as in one loop.
+  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0. Four loops over the lanes, each
+  /// with at most one chain of a division and a square root, so that the processor overlaps many
+  /// lanes' chains: the distance and its inverse; the geometry and the history's projection
+  /// (LinearContactLaw::project_motion); the history's rescaling; the forces (spring_forces). Every
+  /// value rounds as in one loop.
   template <bool ViscousLaw>
   void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
     const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loops vectorise

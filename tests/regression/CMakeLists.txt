@@ -68,3 +68,14 @@ pressdem_regression_test(regression_check test_check.py)
 # Sweeps: per-case results equal lone runs of the cases; the MPI sweep (2 ranks) equals the local one.
 pressdem_regression_test(regression_sweep test_sweep.py ARGS --mode local)
 pressdem_regression_test(regression_sweep_mpi test_sweep.py ARGS --mode mpi)
+
+# bench/alternate.sh (two builds of a benchmark, run by run in turn): here the same build twice on a
+# tiny bed, checked for each round's line and the summary; and its message for a bad round count.
+set(alternate bash ${CMAKE_SOURCE_DIR}/bench/alternate.sh)
+add_test(NAME regression_bench_alternate
+         COMMAND ${alternate} 2 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} bed_throughput 4 4 4 1 20 1)
+set_tests_properties(regression_bench_alternate PROPERTIES LABELS regression TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1
+  PASS_REGULAR_EXPRESSION "round 2: A [0-9.]+ ns, B [0-9.]+ ns, B / A [0-9.]+\nmedians: A [0-9.]+ ns, B [0-9.]+ ns per particle-step; median B / A [0-9.]+; B faster in [0-2] of 2 rounds")
+add_test(NAME regression_bench_alternate_bad_rounds COMMAND ${alternate} 0 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} bed_throughput)
+set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS regression
+  PASS_REGULAR_EXPRESSION "alternate.sh: ROUNDS must be a positive whole number, got '0'")
