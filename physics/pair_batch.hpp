@@ -13,6 +13,7 @@
 #include <immintrin.h>
 #endif
 
+#include "core/thread_scratch.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/flat_components.hpp"
 #include "physics/four_lanes.hpp"
@@ -76,9 +77,8 @@ struct NearBalls {
 };
 #endif
 
-/// One per thread, side by side: whole cache lines each (alignas), so that one thread's lane count
-/// and another's sums never share a line.
-struct alignas(64) PairBatch {
+/// One per thread, side by side, each on pages of its own (core/thread_scratch.hpp).
+struct alignas(kThreadScratchAlignment) PairBatch {
   static constexpr int kSize = 64;
   using Lanes = std::array<double, kSize>;
 

@@ -6,12 +6,13 @@
 #include <array>
 #include <cstdint>
 
+#include "core/thread_scratch.hpp"
 #include "physics/contact_law.hpp"
 
 namespace pressdem {
 
-/// One per thread, side by side: whole cache lines each (alignas).
-struct alignas(64) WallBatch {
+/// One per thread, side by side, each on pages of its own (core/thread_scratch.hpp).
+struct alignas(kThreadScratchAlignment) WallBatch {
   static constexpr int kSize = 64;
   using Lanes = std::array<double, kSize>;
 

@@ -36,7 +36,18 @@ done
 bind=(env OMP_PROC_BIND="${OMP_PROC_BIND:-close}" OMP_PLACES="${OMP_PLACES:-cores}")
 mkdir -p "$(dirname "$out")"
 : > "$out"
-echo "# same run on $(hostname), $(nproc) cores, $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out" >&2
+# How far apart the VM's two cores are: the time to hand one cache line between them (median of 3).
+# The host may move the cores between runs; a far pair (about 180 ns against 50 on 2026-12-21)
+# costs every code's second thread more (docs/performance.md).
+handover() {
+  if [[ -x "$build/bench/micro_benchmarks" ]]; then
+    "$build/bench/micro_benchmarks" --benchmark_filter=cache_line_round_trip --benchmark_repetitions=3 \
+      --benchmark_report_aggregates_only=true 2>/dev/null | awk '/_median/ {print $2 " " $3; exit}'
+  else
+    echo "not measured (no micro_benchmarks)"
+  fi
+}
+echo "# same run on $(hostname), $(nproc) cores, $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg); cache line between the cores: $(handover)" | tee -a "$out" >&2
 
 if [[ -z "${SKIP_BED:-}" ]]; then
   # Interleaved, one run of each at a time, so that both codes see the same machine conditions.
@@ -54,7 +65,7 @@ if [[ -z "${SKIP_PRESS:-}" ]]; then
   echo "# press 2 mm: pressdem" >&2
   "${bind[@]}" "$build/bench/press_throughput" "$root/configs/press_2mm.yaml" 500 "$steps" "$repeat" | grep '^{' | tee -a "$out" >&2
 fi
-echo "# done $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$out" >&2
+echo "# done $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg); cache line between the cores: $(handover)" | tee -a "$out" >&2
 
 "$python" - "$out" <<'EOF'
 import json, statistics, sys
@@ -71,6 +82,12 @@ for case, peer in (("bed", "lammps"), ("press_2mm", "liggghts")):
             continue
         print(f"{case:10s} {n:2d}   {a[0]:.3e} ({a[1]:.3e}..{a[2]:.3e}, {a[3]})   "
               f"{peer} {b[0]:.3e} ({b[1]:.3e}..{b[2]:.3e}, {b[3]})   {a[0] / b[0]:.2f}x")
+    if case == "bed":  # the rounds pair each LAMMPS run with the pressdem run right after it
+        for n in (1, 2):
+            ours = [x["particle_steps_per_s"] for x in runs if x["code"] == "pressdem" and x["case"] == case and x.get("threads") == n]
+            theirs = [x["particle_steps_per_s"] for x in runs if x["code"] == peer and x["case"] == case and x.get("ranks") == n]
+            if ours and len(ours) == len(theirs):
+                print(f"{case:10s} {n:2d}   round by round: " + ", ".join(f"{a / b:.2f}x" for a, b in zip(ours, theirs)))
     one, two = median("pressdem", case, 1), median("pressdem", case, 2)
     if one and two:
         print(f"{case:10s} pressdem speed-up 1 -> 2 threads: {two[0] / one[0]:.2f}x")

@@ -12,6 +12,7 @@
 #include "batch_test_laws.hpp"
 
 #include "physics/pair_batch.hpp"
+#include "physics/wall_batch.hpp"
 
 using namespace pressdem;
 
@@ -207,4 +208,17 @@ TEST_CASE("the batch completion gives the same lanes with and without its gather
         CHECK((gathered.*member)[k] == (plain.*member)[k]);
     }
   }
+}
+
+TEST_CASE("per-thread batches side by side each start on a page of their own", "[unit][memory]") {
+  // The step keeps one PairBatch and one WallBatch per thread in a std::vector; a batch that shares
+  // its first page with the end of the previous one lets that thread's prefetches pull it over
+  // (core/thread_scratch.hpp).
+  const std::vector<PairBatch> pairs(3);
+  const std::vector<WallBatch> walls(3);
+  for (std::size_t t = 0; t < 3; ++t) {
+    CHECK(reinterpret_cast<std::uintptr_t>(&pairs[t]) % kThreadScratchAlignment == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(&walls[t]) % kThreadScratchAlignment == 0);
+  }
+  CHECK(kThreadScratchAlignment == 4096);
 }
