@@ -70,9 +70,12 @@ echo "# done $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loada
 "$python" - "$out" <<'EOF'
 import json, statistics, sys
 runs = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{") and '"summary"' not in l]
-def median(code, case, n):
+def rates(code, case, n):
+    """Particle-steps/s of every run of one code, case and thread/rank count, in run order."""
     key = "threads" if code == "pressdem" else "ranks"
-    r = [x["particle_steps_per_s"] for x in runs if x["code"] == code and x["case"] == case and x.get(key) == n]
+    return [x["particle_steps_per_s"] for x in runs if x["code"] == code and x["case"] == case and x.get(key) == n]
+def median(code, case, n):
+    r = rates(code, case, n)
     return (statistics.median(r), min(r), max(r), len(r)) if r else None
 print("case        n   pressdem median (min..max, runs)        peer median (min..max, runs)            ratio")
 for case, peer in (("bed", "lammps"), ("press_2mm", "liggghts")):
@@ -84,8 +87,7 @@ for case, peer in (("bed", "lammps"), ("press_2mm", "liggghts")):
               f"{peer} {b[0]:.3e} ({b[1]:.3e}..{b[2]:.3e}, {b[3]})   {a[0] / b[0]:.2f}x")
     if case == "bed":  # the rounds pair each LAMMPS run with the pressdem run right after it
         for n in (1, 2):
-            ours = [x["particle_steps_per_s"] for x in runs if x["code"] == "pressdem" and x["case"] == case and x.get("threads") == n]
-            theirs = [x["particle_steps_per_s"] for x in runs if x["code"] == peer and x["case"] == case and x.get("ranks") == n]
+            ours, theirs = rates("pressdem", case, n), rates(peer, case, n)
             if ours and len(ours) == len(theirs):
                 print(f"{case:10s} {n:2d}   round by round: " + ", ".join(f"{a / b:.2f}x" for a, b in zip(ours, theirs)))
     one, two = median("pressdem", case, 1), median("pressdem", case, 2)

@@ -214,11 +214,17 @@ TEST_CASE("per-thread batches side by side each start on a page of their own", "
   // The step keeps one PairBatch and one WallBatch per thread in a std::vector; a batch that shares
   // its first page with the end of the previous one lets that thread's prefetches pull it over
   // (core/thread_scratch.hpp).
+  constexpr std::uintptr_t kPage = 4096;  // bytes, the x86 page the prefetchers stay within
+  auto page = [](const void* p) { return reinterpret_cast<std::uintptr_t>(p) / kPage; };
   const std::vector<PairBatch> pairs(3);
   const std::vector<WallBatch> walls(3);
   for (std::size_t t = 0; t < 3; ++t) {
-    CHECK(reinterpret_cast<std::uintptr_t>(&pairs[t]) % kThreadScratchAlignment == 0);
-    CHECK(reinterpret_cast<std::uintptr_t>(&walls[t]) % kThreadScratchAlignment == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(&pairs[t]) % kPage == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(&walls[t]) % kPage == 0);
   }
-  CHECK(kThreadScratchAlignment == 4096);
+  // No page holds the end of one thread's batch and the start of the next one's.
+  for (std::size_t t = 0; t + 1 < 3; ++t) {
+    CHECK(page(reinterpret_cast<const char*>(&pairs[t]) + sizeof(PairBatch) - 1) < page(&pairs[t + 1]));
+    CHECK(page(reinterpret_cast<const char*>(&walls[t]) + sizeof(WallBatch) - 1) < page(&walls[t + 1]));
+  }
 }
