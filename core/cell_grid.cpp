@@ -7,7 +7,7 @@
 
 namespace pressdem {
 
-void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
+void CellGrid::build(std::span<const Vec3> position, double min_cell_size, std::size_t band_cells) {
   const std::size_t n = position.size();
   Vec3 lo = Vec3::Constant(0.0), hi = Vec3::Constant(0.0);
   if (n > 0) {
@@ -28,6 +28,9 @@ void CellGrid::build(const std::vector<Vec3>& position, double min_cell_size) {
   ny = static_cast<int>(extent.y() / cell_size) + 1;
   nz = static_cast<int>(extent.z() / cell_size) + 1;
   lower = lo;
+  band_rows = ny;
+  if (band_cells > 0)
+    band_rows = static_cast<int>(std::min<std::size_t>(ny, (band_cells + static_cast<std::size_t>(nx) - 1) / nx));
   const std::size_t cells = static_cast<std::size_t>(nx) * ny * nz;
 
   particle_cell.resize(n);
@@ -44,7 +47,11 @@ std::uint32_t CellGrid::cell_of(const Vec3& x) const noexcept {
   const int ix = clampi((x.x() - lower.x()) / cell_size, nx);
   const int iy = clampi((x.y() - lower.y()) / cell_size, ny);
   const int iz = clampi((x.z() - lower.z()) / cell_size, nz);
-  return static_cast<std::uint32_t>((static_cast<std::size_t>(iz) * ny + iy) * nx + ix);
+  // Bands 0 .. band - 1 hold band_rows rows each; this band holds the rest of them up to band_rows.
+  const int band = iy / band_rows, first_row = band * band_rows;
+  const std::size_t rows = static_cast<std::size_t>(std::min(band_rows, ny - first_row));
+  const std::size_t before = static_cast<std::size_t>(first_row) * nx * nz;
+  return static_cast<std::uint32_t>(before + (iz * rows + static_cast<std::size_t>(iy - first_row)) * nx + ix);
 }
 
 }  // namespace pressdem

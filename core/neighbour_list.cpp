@@ -1,6 +1,7 @@
 #include "core/neighbour_list.hpp"
 
 #include <algorithm>
+#include <span>
 #include <cmath>
 #include <numeric>
 
@@ -10,7 +11,7 @@
 
 namespace pressdem {
 
-bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall_allowance) const {
+bool NeighbourList::needs_rebuild(std::span<const Vec3> position, double wall_allowance) const {
   if (position.size() != reference_position.size()) return true;
   const std::size_t n = position.size();
   double moved2 = 0.0;
@@ -22,8 +23,8 @@ bool NeighbourList::needs_rebuild(const std::vector<Vec3>& position, double wall
 namespace {
 /// Appends to `out` every j > i within r_i + r_j + skin of particle i, searching the 27 cells around
 /// i's cell; positions and radii are read in cell order (`cell_x`, `cell_r`), contiguous per x-run of
-/// three cells. The partners come out sorted by index.
-void append_partners(const CellGrid& g, const std::vector<Vec3>& cell_x, const std::vector<double>& cell_r,
+/// three cells. The partners come out sorted by index. g is numbered as a raster (band_cells 0).
+void append_partners(const CellGrid& g, std::span<const Vec3> cell_x, std::span<const double> cell_r,
                      const Vec3& xi, double ri, std::uint32_t i, double skin, std::vector<std::uint32_t>& out) {
   const std::size_t first = out.size();
   const std::uint32_t c = g.particle_cell[i];
@@ -138,7 +139,7 @@ void NeighbourList::carry_history(const ParticleStore& particles) {
   // Old pairs grouped by their lower id; the shear is stored as seen from the lower id. Pairs whose
   // lower id no longer exists go to a last group, `ids`, that no lookup reads.
   const std::size_t ids = particles.size();
-  const std::vector<std::uint32_t>& start = carried_start_;
+  const LargeArray<std::uint32_t>& start = carried_start_;
   auto lower_id = [&](std::size_t k) {
     return std::min<std::size_t>(std::min(old_row_id_[k], old_partner_id_[k]), ids);
   };
@@ -165,15 +166,15 @@ void NeighbourList::carry_history(const ParticleStore& particles) {
   }
 }
 
-const std::vector<std::uint32_t>& NeighbourList::cell_order(const ParticleStore& particles) {
+const LargeArray<std::uint32_t>& NeighbourList::cell_order(const ParticleStore& particles) {
   double max_radius = 0.0;
   for (double r : particles.radius) max_radius = std::max(max_radius, r);
   // Cells of one radius hold at most one ball (two centres closer than the cell's diagonal, sqrt(3)
   // radii, would overlap by more than 13 %) unless the grid's cap on the cell count enlarges them, so
   // the order is a raster of the positions and a lattice keeps its own row order (whereas cells of the
   // list's size, 2 radii + skin, take two lattice rows now and then, and the rows then interleave).
-  // The list build rebuilds the grid with its own cell size.
-  grid_.build(particles.position, std::max(max_radius, 1e-9));
+  // The list build rebuilds the grid with its own cell size, as a raster.
+  grid_.build(particles.position, std::max(max_radius, 1e-9), kOrderBandCells);
   return grid_.cell_particles;
 }
 

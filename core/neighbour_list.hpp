@@ -2,12 +2,19 @@
 /// Verlet neighbour list (half list, CSR) built from linked cells, carrying the tangential
 /// contact history of every pair across rebuilds and re-sorting (keyed by stable ids).
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/cell_grid.hpp"
 #include "core/particle_store.hpp"
 
 namespace pressdem {
+
+/// Cells per layer of one band of the storage order (see cell_order()). A ball's partner one layer
+/// up then lies about 0.3 kOrderBandCells balls on in a dense bed, so that the balls between a pair
+/// sweep's rows and its farthest partners (about 300 bytes each in the pair loop) stay in a 1 MiB
+/// L2 cache at any bed size (docs/performance.md, "Scaling").
+inline constexpr std::size_t kOrderBandCells = 4096;
 
 class NeighbourList {
  public:
@@ -19,7 +26,7 @@ class NeighbourList {
 
   /// True when some particle moved more than skin/2 - wall_allowance since the last build
   /// (wall_allowance: how far the walls moved meanwhile, m), or when the particle count changed.
-  bool needs_rebuild(const std::vector<Vec3>& position, double wall_allowance = 0.0) const;
+  bool needs_rebuild(std::span<const Vec3> position, double wall_allowance = 0.0) const;
   /// The same rule for the largest squared displacement since the last build, measured by the
   /// caller (m^2; infinite when the particle count changed).
   bool moved_too_far(double largest_move2, double wall_allowance = 0.0) const noexcept {
@@ -30,10 +37,11 @@ class NeighbourList {
   /// Rebuilds the list for pairs closer than r_i + r_j + skin; pairs of the old list keep their history.
   void build(const ParticleStore& particles);
 
-  /// Storage order that sorts the particles by cell (for ParticleStore::permute): z-major raster of
-  /// cells of the largest radius, in the list's own grid object, so valid until the next build() or
-  /// cell_order().
-  const std::vector<std::uint32_t>& cell_order(const ParticleStore& particles);
+  /// Storage order that sorts the particles by cell (for ParticleStore::permute): cells of the
+  /// largest radius in bands of kOrderBandCells cells per layer (CellGrid::build), each band a
+  /// z-major raster; a scene of at most kOrderBandCells cells per layer is one raster. In the list's
+  /// own grid object, so valid until the next build() or cell_order().
+  const LargeArray<std::uint32_t>& cell_order(const ParticleStore& particles);
 
   std::size_t pair_count() const noexcept { return partner.size(); }
   std::size_t rebuild_count() const noexcept { return rebuilds_; }
@@ -41,21 +49,21 @@ class NeighbourList {
   std::size_t memory_bytes() const noexcept;
 
   /// Row i holds partners j > i: entries row_offset[i] .. row_offset[i+1].
-  std::vector<std::uint32_t> row_offset{0};
-  std::vector<std::uint32_t> partner;
+  LargeArray<std::uint32_t> row_offset{0};
+  LargeArray<std::uint32_t> partner;
   /// Row particle i of each entry (for the pair loop, which walks the entries, not the rows).
-  std::vector<std::uint32_t> row;
+  LargeArray<std::uint32_t> row;
   /// Tangential spring displacement of the row particle relative to the partner (m), per entry.
-  std::vector<Vec3> shear;
+  LargeArray<Vec3> shear;
   /// Reverse lists: the entries in which particle j is the partner own the slots
   /// reverse_offset[j] .. reverse_offset[j+1], in increasing row order; entry e owns slot reverse_slot[e].
-  std::vector<std::uint32_t> reverse_offset{0};
-  std::vector<std::uint32_t> reverse_slot;
+  LargeArray<std::uint32_t> reverse_offset{0};
+  LargeArray<std::uint32_t> reverse_slot;
   /// Per entry: 1 while the pair may be in contact, so that its history and contact record may be
   /// non-zero. build() sets every entry; the contact loop clears an entry when its pair is apart.
-  std::vector<std::uint8_t> touching;
+  LargeArray<std::uint8_t> touching;
   /// Positions at the last build (m).
-  std::vector<Vec3> reference_position;
+  LargeArray<Vec3> reference_position;
 
  private:
   /// Gives the new entries the shear of the same pairs (by ids) in old_row_id_ / old_partner_id_ / old_shear_.
@@ -63,16 +71,16 @@ class NeighbourList {
   double skin_;
   std::size_t rebuilds_ = 0;
   CellGrid grid_;
-  std::vector<std::uint32_t> previous_id_;  ///< id of each slot at the last build
-  std::vector<Vec3> cell_position_;         ///< scratch of build(): positions in cell order (m)
-  std::vector<double> cell_radius_;         ///< scratch of build(): radii in cell order (m)
+  LargeArray<std::uint32_t> previous_id_;  ///< id of each slot at the last build
+  LargeArray<Vec3> cell_position_;         ///< scratch of build(): positions in cell order (m)
+  LargeArray<double> cell_radius_;         ///< scratch of build(): radii in cell order (m)
   std::vector<std::vector<std::uint32_t>> thread_partners_;  ///< scratch of build(): rows found per thread
   // More scratch of build(), kept so that a rebuild allocates nothing once the sizes are reached.
-  std::vector<std::uint32_t> old_row_id_, old_partner_id_;  ///< ids of the old pairs with a shear history
-  std::vector<Vec3> old_shear_;                             ///< their shear (m)
-  std::vector<std::uint32_t> carried_start_;                ///< old pairs grouped by lower id: group offsets
-  std::vector<std::uint32_t> carried_high_;                 ///< their higher id
-  std::vector<Vec3> carried_shear_;                         ///< their shear seen from the lower id (m)
+  LargeArray<std::uint32_t> old_row_id_, old_partner_id_;  ///< ids of the old pairs with a shear history
+  LargeArray<Vec3> old_shear_;                             ///< their shear (m)
+  LargeArray<std::uint32_t> carried_start_;                ///< old pairs grouped by lower id: group offsets
+  LargeArray<std::uint32_t> carried_high_;                 ///< their higher id
+  LargeArray<Vec3> carried_shear_;                         ///< their shear seen from the lower id (m)
 };
 
 }  // namespace pressdem

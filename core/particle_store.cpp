@@ -27,12 +27,12 @@ namespace {
 /// Reorders `field` in place so that slot k holds old slot order[k], one permutation cycle at a time:
 /// no copy of the field (the re-sort runs inside the step loop, which allocates nothing).
 /// seen[k] == pass marks the slots already placed in this pass.
-template <class T>
-void apply_order(std::vector<T>& field, const std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& seen,
+template <class Field>
+void apply_order(Field& field, std::span<const std::uint32_t> order, LargeArray<std::uint32_t>& seen,
                  std::uint32_t pass) {
   for (std::size_t start = 0; start < order.size(); ++start) {
     if (seen[start] == pass) continue;
-    T first = field[start];
+    const auto first = field[start];
     std::size_t k = start;
     for (;;) {
       seen[k] = pass;
@@ -48,9 +48,9 @@ void apply_order(std::vector<T>& field, const std::vector<std::uint32_t>& order,
 }
 }  // namespace
 
-void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+void ParticleStore::permute(std::span<const std::uint32_t> order) {
   // index_of_id serves as the marks of the cycles, then is rebuilt from the moved ids.
-  std::vector<std::uint32_t>& seen = index_of_id;
+  LargeArray<std::uint32_t>& seen = index_of_id;
   std::fill(seen.begin(), seen.end(), 0u);
   std::uint32_t pass = 0;
   apply_order(position, order, seen, ++pass);
@@ -83,9 +83,9 @@ void ParticleStore::reserve(std::size_t n) {
 }
 
 namespace {
-template <class T>
-std::size_t held(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
+template <class Array>
+std::size_t held(const Array& v) {
+  return v.capacity() * sizeof(v[0]);
 }
 }  // namespace
 

@@ -2,8 +2,10 @@
 /// Structure-of-arrays particle store with stable ids.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include "core/large_page_allocator.hpp"
 #include "core/vec3.hpp"
 
 namespace pressdem {
@@ -22,18 +24,18 @@ using WallHistory = std::array<WallHistorySlot, kWallSlots>;
 /// Solid spheres: moment of inertia 2/5 m r^2.
 class ParticleStore {
  public:
-  std::vector<Vec3> position;     ///< centre (m)
-  std::vector<Vec3> velocity;     ///< m/s
-  std::vector<Vec3> omega;        ///< angular velocity (rad/s)
-  std::vector<Vec3> force;        ///< total force of the current step (N), damping included
-  std::vector<Vec3> torque;       ///< total torque of the current step (N m), damping included
-  std::vector<double> radius;     ///< m
-  std::vector<double> mass;       ///< kg
-  std::vector<double> inv_mass;   ///< 1/kg
-  std::vector<double> inv_inertia;///< 1/(kg m^2)
-  std::vector<std::uint32_t> id;  ///< stable id, dense 0..size-1
-  std::vector<WallHistory> wall_history;
-  std::vector<std::uint32_t> index_of_id;  ///< storage slot of each id
+  LargeArray<Vec3> position;     ///< centre (m)
+  LargeArray<Vec3> velocity;     ///< m/s
+  LargeArray<Vec3> omega;        ///< angular velocity (rad/s)
+  LargeArray<Vec3> force;        ///< total force of the current step (N), damping included
+  LargeArray<Vec3> torque;       ///< total torque of the current step (N m), damping included
+  LargeArray<double> radius;     ///< m
+  LargeArray<double> mass;       ///< kg
+  LargeArray<double> inv_mass;   ///< 1/kg
+  LargeArray<double> inv_inertia;///< 1/(kg m^2)
+  LargeArray<std::uint32_t> id;  ///< stable id, dense 0..size-1
+  LargeArray<WallHistory> wall_history;
+  LargeArray<std::uint32_t> index_of_id;  ///< storage slot of each id
 
   std::size_t size() const noexcept { return position.size(); }
 
@@ -41,7 +43,7 @@ class ParticleStore {
   std::uint32_t add(const Vec3& x, const Vec3& v, double r, double density, const Vec3& w = Vec3::Zero());
 
   /// Reorders every field so that new slot k holds old slot order[k]; ids and histories move along.
-  void permute(const std::vector<std::uint32_t>& order);
+  void permute(std::span<const std::uint32_t> order);
 
   void reserve(std::size_t n);
 

@@ -28,12 +28,13 @@ class Writer {
     pod(v.y());
     pod(v.z());
   }
-  template <class T>
-  void pods(const std::vector<T>& v) {
+  template <class T, class Alloc>
+  void pods(const std::vector<T, Alloc>& v) {
     pod<std::uint64_t>(v.size());
     for (const T& x : v) pod(x);
   }
-  void vec3s(const std::vector<Vec3>& v) {
+  template <class Alloc>
+  void vec3s(const std::vector<Vec3, Alloc>& v) {
     pod<std::uint64_t>(v.size());
     for (const Vec3& x : v) vec3(x);
   }
@@ -61,14 +62,15 @@ class Reader {
     if (n > data_.size()) throw std::runtime_error(file_ + ": checkpoint is corrupt (bad array length)");
     return n;
   }
-  template <class T>
-  std::vector<T> pods() {
-    std::vector<T> v(count());
+  template <class T, class Array = std::vector<T>>
+  Array pods() {
+    Array v(count());
     for (T& x : v) x = pod<T>();
     return v;
   }
-  std::vector<Vec3> vec3s() {
-    std::vector<Vec3> v(count());
+  template <class Array = std::vector<Vec3>>
+  Array vec3s() {
+    Array v(count());
     for (Vec3& x : v) x = vec3();
     return v;
   }
@@ -223,23 +225,23 @@ RunState read_checkpoint(const std::string& path) {
   state.scene_hash = r.pod<std::uint64_t>();
   SimulationState& s = state.simulation;
   ParticleStore& p = s.particles;
-  p.position = r.vec3s();
-  p.velocity = r.vec3s();
-  p.omega = r.vec3s();
-  p.force = r.vec3s();
-  p.torque = r.vec3s();
-  p.radius = r.pods<double>();
-  p.mass = r.pods<double>();
-  p.inv_mass = r.pods<double>();
-  p.inv_inertia = r.pods<double>();
-  p.id = r.pods<std::uint32_t>();
+  p.position = r.vec3s<LargeArray<Vec3>>();
+  p.velocity = r.vec3s<LargeArray<Vec3>>();
+  p.omega = r.vec3s<LargeArray<Vec3>>();
+  p.force = r.vec3s<LargeArray<Vec3>>();
+  p.torque = r.vec3s<LargeArray<Vec3>>();
+  p.radius = r.pods<double, LargeArray<double>>();
+  p.mass = r.pods<double, LargeArray<double>>();
+  p.inv_mass = r.pods<double, LargeArray<double>>();
+  p.inv_inertia = r.pods<double, LargeArray<double>>();
+  p.id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>();
   p.wall_history.resize(r.count());
   for (WallHistory& h : p.wall_history)
     for (WallHistorySlot& slot : h) {
       slot.key = r.pod<std::int32_t>();
       slot.shear = r.vec3();
     }
-  p.index_of_id = r.pods<std::uint32_t>();
+  p.index_of_id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>();
   s.pair_history.resize(r.count());
   for (PairHistoryRecord& x : s.pair_history) {
     x.id_a = r.pod<std::uint32_t>();

@@ -594,7 +594,7 @@ SnapshotInfo ResultsFile::write_snapshot(std::int64_t step, double time, const P
                      "create group '" + g + "'");
   const hid_t loc = group.get();
   std::vector<double> rows(3 * n);
-  const auto vectors = [&](const char* name, const std::vector<Vec3>& v, const char* unit) {
+  const auto vectors = [&](const char* name, std::span<const Vec3> v, const char* unit) {
     for (std::size_t k = 0; k < n; ++k) std::copy_n(v[slot[k]].data(), 3, &rows[3 * k]);
     s.write_fixed(loc, g + "/" + name, name, {n, 3}, rows.data(), unit);
   };

@@ -344,7 +344,7 @@ void Simulation::after_list_build(double ball_moved) {
 void Simulation::index_cross_region_records() {
   const auto& nl = neighbours_;
   const std::size_t n = particles_.size();
-  std::vector<std::uint32_t>& offset = cross_record_offset_;
+  LargeArray<std::uint32_t>& offset = cross_record_offset_;
   offset.assign(n + 1, 0);
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {

@@ -97,7 +97,7 @@ class Simulation {
   const std::vector<WallLoad>& wall_loads() const noexcept { return wall_loads_; }
   const NeighbourList& neighbours() const noexcept { return neighbours_; }
   /// Per particle: bit w set when wall w may touch it before the next list build.
-  const std::vector<std::uint32_t>& wall_candidates() const noexcept { return wall_candidates_; }
+  const LargeArray<std::uint32_t>& wall_candidates() const noexcept { return wall_candidates_; }
   const EnergyLedger& ledger() const noexcept { return ledger_; }
   std::uint64_t step_count() const noexcept { return step_; }
   double time() const noexcept { return time_; }
@@ -203,12 +203,12 @@ class Simulation {
   ContactObserver* observer_ = nullptr;
   WallController* controller_ = nullptr;
 
-  std::vector<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
+  LargeArray<std::uint32_t> wall_candidates_;  ///< bit w set: wall w may touch the particle
   /// Per particle and wall [i * walls + w]: a lower bound of (signed distance - radius) at the last
   /// list build (m), rounded down. A wall that was far away needs no exact query at the next build
   /// while the bound minus the ball's and the wall's motion since then still exceeds half the skin.
-  std::vector<float> wall_clearance_;
-  std::vector<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
+  LargeArray<float> wall_clearance_;
+  LargeArray<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
   std::vector<std::uint32_t> wall_ball_start_;  ///< per reduction block: its first entry in wall_balls_
   /// What one neighbour-list entry across pair regions contributes to its partner in the current
   /// step (the row particle's share is added to its force and torque in the pair loop itself).
@@ -217,7 +217,7 @@ class Simulation {
     Vec3 force = Vec3::Zero();           ///< on the row particle (N); the partner gets -force
     Vec3 partner_torque = Vec3::Zero();  ///< on the partner (N m), about its centre
   };
-  std::vector<PairTerm> pair_terms_;           ///< per record
+  LargeArray<PairTerm> pair_terms_;           ///< per record
   /// Plain pointers to the arrays of the pair loop, so that its loops keep them in registers (no
   /// loop of the pair phase resizes an array).
   struct PairArrays {
@@ -236,20 +236,20 @@ class Simulation {
   PairArrays pair_arrays() noexcept;
   /// Per particle j: the records of its pairs with rows of earlier pair regions are
   /// cross_record_offset_[j] .. cross_record_offset_[j+1] (size n + 1).
-  std::vector<std::uint32_t> cross_record_offset_;
+  LargeArray<std::uint32_t> cross_record_offset_;
   /// Per neighbour-list entry: its record when the partner lies in another pair region, else kNoRecord.
-  std::vector<std::uint32_t> entry_record_;
-  std::vector<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
+  LargeArray<std::uint32_t> entry_record_;
+  LargeArray<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   AffineQueue pair_queue_;                      ///< hands the pair regions out to the threads
   AffineQueue block_queue_;                     ///< hands the reduction blocks out to the threads
   std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
-  std::vector<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
-  std::vector<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
-  std::vector<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
+  LargeArray<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
+  LargeArray<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner
+  LargeArray<Vec3> dashpot_force_;             ///< per particle, viscous model only: dashpot force of its walls
                                                 ///< and of its own list row (N)
-  std::vector<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
+  LargeArray<Vec3> dashpot_torque_;            ///< per particle, viscous model only: their torque (N m)
 
   double critical_dt_ = 0.0;
   double min_radius_ = 0.0;                     ///< smallest ball radius (m)

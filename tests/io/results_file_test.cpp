@@ -6,9 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "core/particle_store.hpp"
 #include "io/results_file.hpp"
@@ -21,7 +23,7 @@ using Catch::Contains;
 namespace {
 
 /// Bitwise equality, so that NaN, -0.0 and denormals count as round-tripped only when exact.
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+bool same_bits(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
     if (std::bit_cast<std::uint64_t>(a[i]) != std::bit_cast<std::uint64_t>(b[i])) return false;
@@ -41,7 +43,7 @@ ParticleStore particles(int n, double shift) {
 }
 
 /// Interleaved rows of a [N,3] dataset.
-std::vector<double> flat(const std::vector<Vec3>& v) {
+std::vector<double> flat(std::span<const Vec3> v) {
   std::vector<double> out;
   for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
   return out;
@@ -58,7 +60,7 @@ void check_snapshot(hid_t file, const std::string& group, std::int64_t step, dou
   CHECK(same_bits(read_dataset<double>(file, group + "/velocity"), flat(p.velocity)));
   CHECK(same_bits(read_dataset<double>(file, group + "/omega"), flat(p.omega)));
   CHECK(same_bits(read_dataset<double>(file, group + "/radius"), p.radius));
-  CHECK(read_dataset<std::uint32_t>(file, group + "/id") == p.id);
+  CHECK(std::ranges::equal(read_dataset<std::uint32_t>(file, group + "/id"), p.id));
   CHECK(unit_of(file, group + "/position") == "m");
   CHECK(unit_of(file, group + "/velocity") == "m/s");
   CHECK(unit_of(file, group + "/omega") == "rad/s");
@@ -132,7 +134,7 @@ TEST_CASE("results file: every dataset kind reads back exactly, with its unit", 
     f.write_attribute("/helicoid", "sectors", 12);
     const SnapshotInfo s0 = f.write_snapshot(100, 0.125, first);
     ParticleStore shuffled = second;  // storage order differs from id order
-    shuffled.permute({2, 0, 1});
+    shuffled.permute(std::vector<std::uint32_t>{2, 0, 1});
     const SnapshotInfo s1 = f.write_snapshot(250, 1.0 / 3.0, shuffled);
     CHECK(s0.group == "/snapshots/000000");
     CHECK(s1.group == "/snapshots/000001");
@@ -177,7 +179,7 @@ TEST_CASE("results file: every dataset kind reads back exactly, with its unit", 
   CHECK(same_bits(read_dataset<double>(h, "/helicoid/pressure"), helicoid));
   CHECK(unit_of(h, "/casing_pressure") == "Pa");
 
-  CHECK(same_bits(read_dataset<double>(h, "/bin_edges"), {0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 1.0 / 3.0}));
+  CHECK(same_bits(read_dataset<double>(h, "/bin_edges"), std::vector<double>{0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 1.0 / 3.0}));
   CHECK(unit_of(h, "/bin_edges") == "m");
   CHECK(same_bits(read_dataset<double>(h, "/helicoid/sector_area"), std::vector<double>(12, 2.5e-4)));
   CHECK(unit_of(h, "/helicoid/sector_area") == "m^2");
@@ -311,7 +313,7 @@ TEST_CASE("results file: open_append repairs what a kill during a flush leaves",
     for (double v : profile_row(w, 3)) pressure.push_back(v);
   CHECK(same_bits(read_dataset<double>(file.get(), "/helicoid/pressure"), pressure));
   CHECK(read_dataset<std::int64_t>(file.get(), "/windows/step_begin") == std::vector<std::int64_t>{0, 1, 2, 3});
-  CHECK(same_bits(read_dataset<double>(file.get(), "/windows/time_end"), {1.0, 2.0, 3.0, 4.0}));
+  CHECK(same_bits(read_dataset<double>(file.get(), "/windows/time_end"), std::vector<double>{1.0, 2.0, 3.0, 4.0}));
   CHECK(read_attribute<std::int64_t>(file.get(), "/snapshots/000001", "step") == 6);
 }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -179,7 +180,7 @@ void check_configuration(ParticleStore p, double skin, std::uint64_t seed, doubl
       for (std::size_t i = 0; i < p.size(); ++i) x[p.id[i]] = p.position[i];
       return x;
     }();
-    const std::vector<std::uint32_t> order = nl.cell_order(p);
+    const LargeArray<std::uint32_t> order = nl.cell_order(p);
     REQUIRE(order.size() == p.size());
     REQUIRE(std::set<std::uint32_t>(order.begin(), order.end()).size() == p.size());  // a permutation
     p.permute(order);
@@ -243,7 +244,7 @@ TEST_CASE("permute moves every field and the wall history together, keyed by id"
   }
   const ParticleStore before = p;
   NeighbourList nl(0.0007);
-  const std::vector<std::uint32_t> order = nl.cell_order(p);
+  const LargeArray<std::uint32_t> order = nl.cell_order(p);
   p.permute(order);
   std::size_t moved = 0;
   for (std::size_t k = 0; k < p.size(); ++k) {
@@ -320,7 +321,7 @@ TEST_CASE("needs_rebuild trips exactly at half the skin", "[unit][neighbour]") {
     nl.build(p);
     REQUIRE_FALSE(nl.needs_rebuild(p.position));
 
-    std::vector<Vec3> x = p.position;
+    LargeArray<Vec3> x = p.position;
     // every particle moves 0.49 skin in a random direction: still valid
     std::normal_distribution<double> g(0.0, 1.0);
     for (Vec3& xi : x) xi += 0.49 * skin * Vec3(g(rng), g(rng), g(rng)).normalized();
@@ -329,7 +330,7 @@ TEST_CASE("needs_rebuild trips exactly at half the skin", "[unit][neighbour]") {
     x[137] = p.position[137] + 0.51 * skin * Vec3(1, 1, 0).normalized();
     REQUIRE(nl.needs_rebuild(x));
     // walls that moved take their share of the skin: 0.3 skin of particle motion + 0.25 skin of wall motion
-    std::vector<Vec3> y = p.position;
+    LargeArray<Vec3> y = p.position;
     y[5] += Vec3(0.3 * skin, 0, 0);
     REQUIRE_FALSE(nl.needs_rebuild(y, 0.15 * skin));
     REQUIRE(nl.needs_rebuild(y, 0.25 * skin));
@@ -337,4 +338,69 @@ TEST_CASE("needs_rebuild trips exactly at half the skin", "[unit][neighbour]") {
     y.push_back(Vec3::Zero());
     REQUIRE(nl.needs_rebuild(y));
   }
+}
+
+TEST_CASE("banded cell numbering is one-to-one and keeps a band's rows in raster order", "[unit][neighbour]") {
+  // Positions at the centres of a 9 x 11 x 4 block of unit cells (the two corners fix the grid).
+  const int nx = 9, ny = 11, nz = 4;
+  std::vector<Vec3> centres;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) centres.emplace_back(i + 0.5, j + 0.5, k + 0.5);
+  std::vector<Vec3> corners = centres;
+  corners.emplace_back(0.0, 0.0, 0.0);
+  corners.emplace_back(nx - 1e-9, ny - 1e-9, nz - 1e-9);
+  CellGrid raster, banded;
+  raster.build(corners, 1.0);
+  banded.build(corners, 1.0, 4 * nx - 3);  // ceil((4 nx - 3) / nx) = 4 rows per band: bands of 4, 4, 3 rows
+  REQUIRE((raster.nx == nx && raster.ny == ny && raster.nz == nz));
+  REQUIRE((banded.nx == nx && banded.ny == ny && banded.nz == nz));
+  CHECK(raster.band_rows == ny);
+  CHECK(banded.band_rows == 4);
+  std::vector<int> seen(static_cast<std::size_t>(nx) * ny * nz, 0);
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const Vec3 c(i + 0.5, j + 0.5, k + 0.5);
+        CHECK(raster.cell_of(c) == static_cast<std::uint32_t>((k * ny + j) * nx + i));
+        const std::uint32_t b = banded.cell_of(c);
+        REQUIRE(b < seen.size());
+        ++seen[b];
+        // Bands of 4, 4 and 3 rows, each a raster of its own rows.
+        const int band = j / 4, rows = band < 2 ? 4 : 3;
+        CHECK(b == static_cast<std::uint32_t>(band * 4 * nx * nz + (k * rows + (j - 4 * band)) * nx + i));
+      }
+  CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(seen.size()));
+}
+
+TEST_CASE("cell order of a wide lattice goes band by band, each band in z, y, x order", "[unit][neighbour]") {
+  // A lattice wider than kOrderBandCells cells per layer (cells of one radius, two per spacing).
+  const double r = 0.0035, spacing = 0.999 * 2.0 * r;
+  const int nx = 60, ny = 60, nz = 3;
+  ParticleStore p;
+  for (int k = nz - 1; k >= 0; --k)  // stored in reverse, so that the order has to be made
+    for (int j = ny - 1; j >= 0; --j)
+      for (int i = nx - 1; i >= 0; --i) p.add(Vec3(spacing * i, spacing * j, spacing * k), Vec3::Zero(), r, 500.0);
+  NeighbourList nl(0.2 * r);
+  p.permute(nl.cell_order(p));
+  // The bands of a grid of the order's cells (one radius, enlarged by the cap on the cell count).
+  CellGrid grid;
+  grid.build(p.position, r, kOrderBandCells);
+  REQUIRE(grid.band_rows < grid.ny);  // more than one band
+  auto key = [&](const Vec3& x) {
+    const int band = static_cast<int>(std::floor((x.y() - grid.lower.y()) / grid.cell_size)) / grid.band_rows;
+    return std::make_tuple(band, std::lround(x.z() / spacing), std::lround(x.y() / spacing), std::lround(x.x() / spacing));
+  };
+  for (std::size_t k = 1; k < p.size(); ++k) REQUIRE(key(p.position[k - 1]) < key(p.position[k]));
+  // A ball's neighbour one layer up lies one band's layer on, well short of a whole layer (nx ny).
+  std::size_t farthest = 0;
+  std::map<std::tuple<long, long, long>, std::size_t> slot;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    slot[{std::lround(p.position[k].x() / spacing), std::lround(p.position[k].y() / spacing),
+          std::lround(p.position[k].z() / spacing)}] = k;
+  for (const auto& [site, k] : slot) {
+    const auto [i, j, l] = site;
+    if (l + 1 < nz) farthest = std::max(farthest, slot.at({i, j, l + 1}) - k);
+  }
+  CHECK(farthest < static_cast<std::size_t>(nx * ny) / 2);
 }

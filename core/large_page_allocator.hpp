@@ -1,0 +1,67 @@
+#pragma once
+/// Storage of the engine's per-ball and per-list-entry arrays: large ones on transparent huge pages.
+///
+/// Every step streams these arrays from memory once a scene outgrows the caches (about 620 MB at
+/// 10^6 balls). On 4 KiB pages the translations of that footprint outgrow the TLBs and the caches
+/// too, and each miss walks the page tables. An allocation of at least kLargePageBytes starts on a
+/// large-page boundary and its whole large pages are marked MADV_HUGEPAGE before anything touches
+/// them, so that the kernel backs them with 2 MiB pages where transparent huge pages are enabled
+/// (`always` or `madvise` in /sys/kernel/mm/transparent_hugepage/enabled; with `never` the advice
+/// is ignored). The tail beyond the last whole large page stays on small pages, so nothing more is
+/// resident than the array's own bytes. Smaller allocations are only cache-line aligned.
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+namespace pressdem {
+
+/// Bytes of one transparent huge page on x86-64 and the threshold of the advice.
+inline constexpr std::size_t kLargePageBytes = std::size_t{2} << 20;
+/// Bytes: the alignment of every allocation below the threshold (one cache line).
+inline constexpr std::size_t kSmallArrayAlignment = 64;
+
+template <class T>
+struct LargePageAllocator {
+  using value_type = T;
+
+  LargePageAllocator() noexcept = default;
+  template <class U>
+  LargePageAllocator(const LargePageAllocator<U>&) noexcept {}
+
+  T* allocate(std::size_t n) {
+    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kLargePageBytes)
+      return static_cast<T*>(::operator new(bytes, std::align_val_t{kAlignment}));
+    // aligned_alloc wants a multiple of the alignment; the bytes past the array are never touched.
+    void* p = std::aligned_alloc(kLargePageBytes, (bytes + kLargePageBytes - 1) / kLargePageBytes * kLargePageBytes);
+    if (!p) throw std::bad_alloc();
+    madvise(p, bytes / kLargePageBytes * kLargePageBytes, MADV_HUGEPAGE);  // advice only: a refusal changes nothing
+    return static_cast<T*>(p);
+  }
+
+  void deallocate(T* p, std::size_t n) noexcept {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kLargePageBytes)
+      ::operator delete(p, std::align_val_t{kAlignment});
+    else
+      std::free(p);
+  }
+
+  template <class U>
+  bool operator==(const LargePageAllocator<U>&) const noexcept {
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kAlignment = alignof(T) > kSmallArrayAlignment ? alignof(T) : kSmallArrayAlignment;
+};
+
+/// A per-ball or per-list-entry array of the engine (see LargePageAllocator).
+template <class T>
+using LargeArray = std::vector<T, LargePageAllocator<T>>;
+
+}  // namespace pressdem
