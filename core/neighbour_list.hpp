@@ -14,7 +14,7 @@ namespace pressdem {
 /// up then lies about 0.3 kOrderBandCells balls on in a dense bed, so that the balls between a pair
 /// sweep's rows and its farthest partners (about 300 bytes each in the pair loop) stay in a 1 MiB
 /// L2 cache at any bed size (docs/performance.md, "Scaling").
-inline constexpr std::size_t kOrderBandCells = 4096;
+inline constexpr std::size_t kOrderBandCells = 2048;
 
 class NeighbourList {
  public:
