@@ -2,13 +2,15 @@
 /// Storage of the engine's per-ball and per-list-entry arrays: large ones on transparent huge pages.
 ///
 /// Every step streams these arrays from memory once a scene outgrows the caches (about 620 MB at
-/// 10^6 balls). On 4 KiB pages the translations of that footprint outgrow the TLBs and the caches
-/// too, and each miss walks the page tables. An allocation of at least kLargePageBytes starts on a
-/// large-page boundary and its whole large pages are marked MADV_HUGEPAGE before anything touches
-/// them, so that the kernel backs them with 2 MiB pages where transparent huge pages are enabled
-/// (`always` or `madvise` in /sys/kernel/mm/transparent_hugepage/enabled; with `never` the advice
-/// is ignored). The tail beyond the last whole large page stays on small pages, so nothing more is
-/// resident than the array's own bytes. Smaller allocations are only cache-line aligned.
+/// 10^6 balls). On 4 KiB pages the translations of that footprint outgrow the TLBs (the reading of
+/// the measurement: the 1e6 bed ran 5 to 6 % faster on huge pages, docs/performance.md,
+/// "2026-12-22"; no counters on the machine to show the misses). An allocation of at least
+/// kLargePageBytes starts on a large-page boundary and its whole large pages are marked
+/// MADV_HUGEPAGE before anything touches them, so that the kernel backs them with 2 MiB pages where
+/// transparent huge pages are enabled (`always` or `madvise` in
+/// /sys/kernel/mm/transparent_hugepage/enabled; with `never` the advice is ignored). The tail
+/// beyond the last whole large page stays on small pages, so nothing more is resident than the
+/// array's own bytes. Smaller allocations are only cache-line aligned.
 #include <sys/mman.h>
 
 #include <cstddef>
