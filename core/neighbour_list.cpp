@@ -1,9 +1,9 @@
 #include "core/neighbour_list.hpp"
 
 #include <algorithm>
-#include <span>
 #include <cmath>
 #include <numeric>
+#include <span>
 
 #include <omp.h>
 
@@ -171,9 +171,9 @@ const LargeArray<std::uint32_t>& NeighbourList::cell_order(const ParticleStore& 
   for (double r : particles.radius) max_radius = std::max(max_radius, r);
   // Cells of one radius hold at most one ball (two centres closer than the cell's diagonal, sqrt(3)
   // radii, would overlap by more than 13 %) unless the grid's cap on the cell count enlarges them, so
-  // the order is a raster of the positions and a lattice keeps its own row order (whereas cells of the
-  // list's size, 2 radii + skin, take two lattice rows now and then, and the rows then interleave).
-  // The list build rebuilds the grid with its own cell size, as a raster.
+  // each band is a raster of its balls' positions and a lattice keeps its own row order within a band
+  // (whereas cells of the list's size, 2 radii + skin, take two lattice rows now and then, and the
+  // rows then interleave). The list build rebuilds the grid with its own cell size, as a raster.
   grid_.build(particles.position, std::max(max_radius, 1e-9), kOrderBandCells);
   return grid_.cell_particles;
 }

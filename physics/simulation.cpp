@@ -57,8 +57,8 @@ PlainBalls plain_balls(ParticleStore& p) {
 /// leaves a record for the gather. Cell-sorted storage keeps most pairs inside a region.
 constexpr std::size_t kPairRegions = 16;
 
-/// How far ahead of the pair filter the list entries' lines are prefetched (entries, a multiple of
-/// 16: one line of partner indices); about two batches of touching pairs.
+/// How far ahead of the pair filter the list entries' lines are prefetched (entries): about two
+/// batches of touching pairs.
 constexpr std::uint32_t kPrefetchEntries = 128;
 
 /// First storage slot of pair region r (of kPairRegions) for n particles.
@@ -803,14 +803,15 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
   // The list entries stream from memory once a scene outgrows the caches: their lines are asked
   // for kPrefetchEntries entries ahead of the pair filter, which the hardware's prefetchers alone
-  // do not reach in time (docs/performance.md, "Scaling").
+  // do not reach in time (docs/performance.md, "2026-12-22"). Sixteen entries at a time: one line
+  // of partners and of rows, six of shears, and a quarter of a line of touching flags.
   std::uint32_t fetched = first;  // the entries before it were asked for
   for (std::uint32_t e = first; e < end;) {
     batch.count = 0;
     for (const std::uint32_t ahead = std::min<std::uint32_t>(e + kPrefetchEntries, end); fetched < ahead; fetched += 16) {
       __builtin_prefetch(partner + fetched);
       __builtin_prefetch(row + fetched);
-      __builtin_prefetch(touching + fetched, 1);
+      if ((fetched & 63) < 16) __builtin_prefetch(touching + fetched, 1);  // once per 64 entries' line
       for (int line = 0; line < 6; ++line) __builtin_prefetch(shear[fetched].data() + 8 * line, 1);  // 16 entries' 384 bytes
     }
     e = take_touching<Viscous>(e, end, small, batch);

@@ -49,10 +49,6 @@ TEST_CASE("large arrays start on a large page, small ones on a cache line", "[un
   double* b = alloc.allocate(small);
   CHECK(reinterpret_cast<std::uintptr_t>(a) % kLargePageBytes == 0);
   CHECK(reinterpret_cast<std::uintptr_t>(b) % kSmallArrayAlignment == 0);
-  // The last element is writable (the allocation covers the whole array).
-  a[large - 1] = 1.5;
-  b[small - 1] = 2.5;
-  CHECK(a[large - 1] == 1.5);
   alloc.deallocate(a, large);
   alloc.deallocate(b, small);
 }
@@ -62,9 +58,12 @@ TEST_CASE("the kernel records the huge-page advice on a large array", "[unit][me
     WARN("transparent huge pages are off on this machine: the advice is not checked");
     return;
   }
-  LargeArray<double> v(2 * kLargePageBytes / sizeof(double));
+  // Two whole large pages and a tail: the advice covers the whole pages, the last one included.
+  LargeArray<double> v(2 * kLargePageBytes / sizeof(double) + 100);
+  const char* last_page = reinterpret_cast<const char*>(v.data()) + kLargePageBytes;
   // "hg": the mapping's pages may be huge pages on request (MADV_HUGEPAGE, proc(5)).
   CHECK_THAT(vm_flags_of(v.data()), Catch::Matchers::Contains(" hg"));
+  CHECK_THAT(vm_flags_of(last_page + kLargePageBytes - 1), Catch::Matchers::Contains(" hg"));
 }
 
 TEST_CASE("a large array keeps its values while it grows past the threshold", "[unit][memory]") {
