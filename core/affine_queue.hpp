@@ -4,7 +4,8 @@
 /// the front, and when they run out takes the other shares' items from their back. So a thread
 /// works on the same items step after step, and their data stays in its core's caches (as with a
 /// static schedule), while a thread that runs slower in one step leaves its last items to a faster
-/// one (as with a dynamic schedule).
+/// one (as with a dynamic schedule). Either end of a share may be taken first: a thread may take its
+/// own items from the back, and the others' from their front.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -17,13 +18,16 @@ class AffineQueue {
   /// Splits items 0 .. count - 1 into `shares` shares (>= 1). Call outside the parallel region. A team
   /// with fewer threads than shares still gets every item: the other shares are taken from their back.
   void reset(std::uint32_t count, int shares);
-  /// The next item for thread t (0 <= t), or -1 when every item is taken. Thread-safe.
-  std::int64_t next(int t) noexcept;
-  /// Calls body(item) for every item that thread t takes, until every item is taken.
-  template <class Body>
-  void for_each_taken(int t, Body&& body) {
-    for (std::int64_t item; (item = next(t)) >= 0;) body(static_cast<std::size_t>(item));
+  /// First item of share s (0 <= s <= shares) of count items split into `shares` shares, as reset()
+  /// splits them: a static schedule over the same shares keeps each thread on its queue share's items.
+  static std::size_t share_begin(std::size_t count, int s, int shares) noexcept {
+    return count * static_cast<std::size_t>(s) / static_cast<std::size_t>(shares);
   }
+  enum class End { front, back };
+  /// The next item for thread t (0 <= t), or -1 when every item is taken: from the `own` end of its
+  /// own share while it lasts, then from the `others` end of the next shares. Thread-safe; claims from
+  /// either end may be mixed.
+  std::int64_t next(int t, End own = End::front, End others = End::back) noexcept;
 
  private:
   /// The untaken items of one share: [front, back), front in the low 32 bits, back in the high.
@@ -41,26 +45,28 @@ inline void AffineQueue::reset(std::uint32_t count, int shares) {
   }
   share_count_ = shares;
   for (int s = 0; s < shares; ++s) {
-    const std::uint64_t front = std::uint64_t{count} * static_cast<std::uint64_t>(s) / static_cast<std::uint64_t>(shares);
-    const std::uint64_t back = std::uint64_t{count} * static_cast<std::uint64_t>(s + 1) / static_cast<std::uint64_t>(shares);
+    const std::uint64_t front = share_begin(count, s, shares), back = share_begin(count, s + 1, shares);
     shares_[s].range.store(front | back << 32, std::memory_order_relaxed);
   }
 }
 
-inline std::int64_t AffineQueue::next(int t) noexcept {
+inline std::int64_t AffineQueue::next(int t, End own, End others) noexcept {
   // The claims only split the items; the region's closing barrier orders the work on them.
   constexpr std::uint64_t kLow = 0xffffffffu;
-  if (t < share_count_) {
-    std::atomic<std::uint64_t>& own = shares_[t].range;
-    for (std::uint64_t r = own.load(std::memory_order_relaxed); (r & kLow) < (r >> 32);)
-      if (own.compare_exchange_weak(r, r + 1, std::memory_order_relaxed)) return static_cast<std::int64_t>(r & kLow);
-  }
-  for (int k = 1; k <= share_count_; ++k) {
-    std::atomic<std::uint64_t>& other = shares_[(t + k) % share_count_].range;
-    for (std::uint64_t r = other.load(std::memory_order_relaxed); (r & kLow) < (r >> 32);)
-      if (other.compare_exchange_weak(r, r - (std::uint64_t{1} << 32), std::memory_order_relaxed))
+  // Takes a share's first item or its last.
+  auto take = [](std::atomic<std::uint64_t>& share, End end) -> std::int64_t {
+    for (std::uint64_t r = share.load(std::memory_order_relaxed); (r & kLow) < (r >> 32);) {
+      if (end == End::front && share.compare_exchange_weak(r, r + 1, std::memory_order_relaxed))
+        return static_cast<std::int64_t>(r & kLow);
+      if (end == End::back && share.compare_exchange_weak(r, r - (std::uint64_t{1} << 32), std::memory_order_relaxed))
         return static_cast<std::int64_t>((r >> 32) - 1);
-  }
+    }
+    return -1;
+  };
+  if (t < share_count_)
+    if (const std::int64_t item = take(shares_[t].range, own); item >= 0) return item;
+  for (int k = 1; k <= share_count_; ++k)
+    if (const std::int64_t item = take(shares_[(t + k) % share_count_].range, others); item >= 0) return item;
   return -1;
 }
 

@@ -57,6 +57,10 @@ PlainBalls plain_balls(ParticleStore& p) {
 /// leaves a record for the gather. Cell-sorted storage keeps most pairs inside a region.
 constexpr std::size_t kPairRegions = 16;
 
+/// How many blocks a thread's finish may put off while their pair regions are in another thread's
+/// hands: the blocks of about three regions of the 20 x 20 x 50 bed (40 blocks).
+constexpr std::size_t kDeferredBlocks = 8;
+
 /// How far ahead of the pair filter the list entries' lines are prefetched (entries): about two
 /// batches of touching pairs.
 constexpr std::uint32_t kPrefetchEntries = 128;
@@ -115,9 +119,7 @@ void Simulation::initialise() {
   neighbours_.build(particles_);
   after_list_build();
   kick_drift_and_measure<false>();
-  compute_wall_contacts();
-  compute_pair_contacts();
-  gather_and_finish(false);
+  compute_forces_and_finish(false);
   ledger_.spring = pair_spring_energy_ + wall_spring_energy_;
   ledger_.initial_mechanical = ledger_.mechanical();
   ledger_.update_scale();
@@ -144,11 +146,11 @@ void Simulation::step() {
   lap(phase_times_.integration);
   maintain_neighbours();
   lap(phase_times_.neighbours);
-  compute_wall_contacts();
-  lap(phase_times_.wall_contacts);
-  compute_pair_contacts();
-  lap(phase_times_.pair_contacts);
-  gather_and_finish(true);
+  compute_forces_and_finish(true);
+  // The pair contacts until the last region is done (the finish of blocks alongside them included).
+  phase_times_.wall_contacts += walls_done_at_ - t0;
+  phase_times_.pair_contacts += pairs_done_at_ - walls_done_at_;
+  t0 = pairs_done_at_;
 
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const double work = 0.5 * dt * (previous_wall_power_[k] + wall_loads_[k].power);
@@ -181,9 +183,12 @@ void Simulation::kick_drift_and_measure() {
     dashpot_force_.resize(n);
     dashpot_torque_.resize(n);
   }
-  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
+  // Thread t drifts the blocks of its share, whose wall contacts it takes and which it finishes
+  // first (compute_forces_and_finish): their lines stay in its core's caches.
 #pragma omp parallel
-  block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
+  for (std::size_t b = AffineQueue::share_begin(blocks, omp_get_thread_num(), omp_get_num_threads()),
+                   last = AffineQueue::share_begin(blocks, omp_get_thread_num() + 1, omp_get_num_threads());
+       b < last; ++b) {
     const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
     if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
     else drift_balls<Move, false>(begin, end, position_sums_[b]);
@@ -191,7 +196,7 @@ void Simulation::kick_drift_and_measure() {
       std::fill(dashpot_force_.begin() + begin, dashpot_force_.begin() + end, Vec3::Zero());
       std::fill(dashpot_torque_.begin() + begin, dashpot_torque_.begin() + end, Vec3::Zero());
     }
-  });
+  }
   largest_move2_ = built ? 0.0 : INFINITY;
   for (const PositionSums& s : position_sums_) largest_move2_ = std::max(largest_move2_, s.moved2);
 }
@@ -350,20 +355,42 @@ void Simulation::index_cross_region_records() {
   const std::size_t n = particles_.size();
   LargeArray<std::uint32_t>& offset = cross_record_offset_;
   offset.assign(n + 1, 0);
+  // Per region: one past its farthest partner in a later region (0: none), as a storage slot.
+  std::array<std::size_t, kPairRegions> reach{};
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     const std::size_t region_end = region_begin(r + 1, n);
     for (std::size_t i = region_begin(r, n); i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
-        if (nl.partner[e] >= region_end) {
+        if (const std::uint32_t j = nl.partner[e]; j >= region_end) {
 #pragma omp atomic
-          ++offset[nl.partner[e] + 1];
+          ++offset[j + 1];
+          reach[r] = std::max<std::size_t>(reach[r], j + 1);
         }
   }
   for (std::size_t j = 0; j < n; ++j) offset[j + 1] += offset[j];
   cross_balls_.clear();
   for (std::size_t j = 0; j < n; ++j)
     if (offset[j] != offset[j + 1]) cross_balls_.push_back(static_cast<std::uint32_t>(j));
+  // Per block: its balls' records, and the regions that write to its balls (the regions its balls
+  // lie in, and every earlier region with a partner at or past the block's start).
+  const std::size_t blocks = block_count(n);
+  cross_ball_start_.assign(blocks + 1, 0);
+  block_regions_.assign(blocks, RegionSpan{});
+  std::size_t c = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+    while (c < cross_balls_.size() && cross_balls_[c] < end) ++c;
+    cross_ball_start_[b + 1] = static_cast<std::uint32_t>(c);
+    RegionSpan& span = block_regions_[b];
+    while (region_begin(span.last + 1, n) < end) ++span.last;  // the region of ball end - 1
+    span.first = span.last;
+    for (std::uint32_t r = 0; r < span.last; ++r)
+      if (region_begin(r + 1, n) > begin || reach[r] > begin) {
+        span.first = r;
+        break;
+      }
+  }
   // A partner's reverse list runs in increasing row order, so the rows of earlier regions come
   // first: the k-th slot of j's reverse list is j's k-th record.
   entry_record_.resize(nl.pair_count());
@@ -437,33 +464,109 @@ void Simulation::update_wall_candidates(double ball_moved) {
   }
 }
 
-void Simulation::compute_wall_contacts() {
-  auto& p = particles_;
-  const std::size_t n = p.size();
-  const std::size_t nw = walls_.size();
+void Simulation::compute_forces_and_finish(bool kick) {
+  const std::size_t n = particles_.size();
   const std::size_t blocks = block_count(n);
-  const double dt = initialised_ ? config_.dt : 0.0;
+  const int threads = omp_get_max_threads();
   // Scratch reused from step to step: no allocation in the step loop once sizes are reached.
-  std::vector<BlockSums>& sums = block_sums_;
-  sums.assign(blocks, BlockSums{});
-  std::vector<WallLoad>& loads = block_loads_;
-  loads.assign(blocks * nw, WallLoad{});
-  const LinearContactLaw& law = config_.wall_contact;
-  const bool viscous = !dashpot_force_.empty();
-  ContactObserver* const observer = initialised_ ? observer_ : nullptr;
-  if (observer) observer->begin_step(static_cast<int>(std::max(blocks, kPairRegions)));
-  freeze_wall_poses();
+  prepare_wall_contacts();
+  pair_sums_.assign(kPairRegions, BlockSums{});
+  finish_sums_.assign(blocks, BlockSums{});
+  if (pair_batches_.size() < static_cast<std::size_t>(threads)) pair_batches_.resize(threads);
+  wall_done_.resize(blocks);
+  region_done_.resize(kPairRegions);
+  const std::uint64_t round = ++force_round_;
+  const Damping model = damping_model();
+  // Each thread takes the wall contacts of its share of the blocks (the drift's), then the pair
+  // regions of its share from the back (those over its freshest blocks first) and the others' from
+  // their back (the next their owner would take), then the finish of its blocks from the front (the
+  // region done last) and the others' from their back. A region waits for the wall contacts of its
+  // blocks, a block's finish for the regions that write to its balls (block_regions_). So a thread
+  // through with one phase goes on with the next without a barrier, and one whose core runs slower in
+  // this step (another tenant on a shared host) takes fewer regions and blocks. No result depends
+  // on the thread (docs/performance.md, "2026-12-22, second stop").
+  pair_queue_.reset(kPairRegions, threads);
+  finish_queue_.reset(static_cast<std::uint32_t>(blocks), threads);
+  std::atomic<std::size_t> wall_blocks_left{blocks}, regions_left{kPairRegions};
+  walls_done_at_ = pairs_done_at_ = omp_get_wtime();
+  auto finish = [&](std::size_t b) {
+    for (std::uint32_t r = block_regions_[b].first; r <= block_regions_[b].last; ++r) region_done_.wait_done(r, round);
+    if (model == Damping::local) finish_block<Damping::local>(b, kick);
+    else if (model == Damping::viscous) finish_block<Damping::viscous>(b, kick);
+    else finish_block<Damping::none>(b, kick);
+  };
+  auto finish_ready = [&](std::size_t b) {
+    for (std::uint32_t r = block_regions_[b].first; r <= block_regions_[b].last; ++r)
+      if (!region_done_.done(r, round)) return false;
+    return true;
+  };
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    for (std::size_t b = AffineQueue::share_begin(blocks, t, team), last = AffineQueue::share_begin(blocks, t + 1, team);
+         b < last; ++b) {
+      wall_contacts_of_block(b);
+      wall_done_.mark_done(b, round);
+      if (wall_blocks_left.fetch_sub(1, std::memory_order_relaxed) == 1) walls_done_at_ = omp_get_wtime();
+    }
+    // Each wait below ends: every wall block and region is in a running thread's hands.
+    for (std::int64_t r; (r = pair_queue_.next(t, AffineQueue::End::back, AffineQueue::End::back)) >= 0;) {
+      const std::size_t begin = region_begin(static_cast<std::size_t>(r), n), end = region_begin(static_cast<std::size_t>(r) + 1, n);
+      if (begin < end)
+        for (std::size_t b = begin / kBlock; b <= (end - 1) / kBlock; ++b) wall_done_.wait_done(b, round);
+      pair_contacts_of_region(static_cast<std::size_t>(r));
+      region_done_.mark_done(static_cast<std::size_t>(r), round);
+      if (regions_left.fetch_sub(1, std::memory_order_relaxed) == 1) pairs_done_at_ = omp_get_wtime();
+    }
+    // Blocks whose regions are not done yet (a region another thread took) wait, up to
+    // kDeferredBlocks of them in the order taken, while the thread finishes the next ones.
+    std::array<std::size_t, kDeferredBlocks> deferred;
+    std::size_t first_deferred = 0, deferred_count = 0;
+    for (std::int64_t taken; (taken = finish_queue_.next(t)) >= 0;) {
+      const std::size_t b = static_cast<std::size_t>(taken);
+      if (finish_ready(b)) {
+        finish(b);
+        continue;
+      }
+      if (deferred_count == kDeferredBlocks) {
+        finish(deferred[first_deferred]);
+        first_deferred = (first_deferred + 1) % kDeferredBlocks;
+        --deferred_count;
+      }
+      deferred[(first_deferred + deferred_count++) % kDeferredBlocks] = b;
+    }
+    for (; deferred_count > 0; --deferred_count, first_deferred = (first_deferred + 1) % kDeferredBlocks)
+      finish(deferred[first_deferred]);
+  }
+  reduce_wall_contacts();
+  reduce_pair_contacts();
+  reduce_finish();
+}
 
+void Simulation::prepare_wall_contacts() {
+  const std::size_t blocks = block_count(particles_.size());
+  wall_sums_.assign(blocks, BlockSums{});
+  block_loads_.assign(blocks * walls_.size(), WallLoad{});
+  // Lanes: the wall blocks', then the pair regions' (both may report at once).
+  if (initialised_ && observer_) observer_->begin_step(static_cast<int>(blocks + kPairRegions));
+  freeze_wall_poses();
   if (wall_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     wall_batches_.resize(omp_get_max_threads());
-  const bool viscous_law = law.viscous_ratio > 0.0;
+}
 
-  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
-#pragma omp parallel
-  block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
+void Simulation::wall_contacts_of_block(std::size_t b) {
+  auto& p = particles_;
+  const std::size_t nw = walls_.size();
+  const double dt = initialised_ ? config_.dt : 0.0;
+  const LinearContactLaw& law = config_.wall_contact;
+  const bool viscous = !dashpot_force_.empty();
+  const bool viscous_law = law.viscous_ratio > 0.0;
+  ContactObserver* const observer = initialised_ ? observer_ : nullptr;
+  {
     const int lane = static_cast<int>(b);
     BlockSums s;
-    WallLoad* block_loads = loads.data() + b * nw;
+    WallLoad* block_loads = block_loads_.data() + b * nw;
     WallBatch& batch = wall_batches_[omp_get_thread_num()];
     // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
     // left at zero), the walls' loads and the block's sums.
@@ -561,9 +664,15 @@ void Simulation::compute_wall_contacts() {
         }
     }
     book();
-    sums[b] = s;
-  });
+    wall_sums_[b] = s;
+  }
+}
 
+void Simulation::reduce_wall_contacts() {
+  const std::size_t blocks = block_count(particles_.size());
+  const std::size_t nw = walls_.size();
+  const std::vector<BlockSums>& sums = wall_sums_;
+  const std::vector<WallLoad>& loads = block_loads_;
   for (WallLoad& l : wall_loads_) {
     const double work = l.work;
     l = WallLoad{};
@@ -592,31 +701,21 @@ void Simulation::compute_wall_contacts() {
   }
 }
 
-void Simulation::compute_pair_contacts() {
-  if (config_.particle_contact.viscous_ratio > 0.0) compute_pair_contacts_as<true>();
-  else compute_pair_contacts_as<false>();
+void Simulation::pair_contacts_of_region(std::size_t r) {
+  const bool observed = initialised_ && observer_ != nullptr;
+  PairBatch& batch = pair_batches_[omp_get_thread_num()];
+  BlockSums& s = pair_sums_[r];
+  if (config_.particle_contact.viscous_ratio > 0.0) {
+    if (observed) compute_pair_region<true, true>(r, batch, s);
+    else compute_pair_region<true, false>(r, batch, s);
+  } else {
+    if (observed) compute_pair_region<false, true>(r, batch, s);
+    else compute_pair_region<false, false>(r, batch, s);
+  }
 }
 
-template <bool Viscous>
-void Simulation::compute_pair_contacts_as() {
-  std::vector<BlockSums>& sums = block_sums_;
-  sums.assign(kPairRegions, BlockSums{});
-  if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
-    pair_batches_.resize(omp_get_max_threads());
-  const bool observed = initialised_ && observer_ != nullptr;
-  // Each thread takes the regions of its own share first, the balls that its block loops move, and
-  // then the others' last ones: a thread whose core runs slower in this step (another tenant on a
-  // shared host) takes fewer regions. A region's results do not depend on its thread.
-  pair_queue_.reset(kPairRegions, omp_get_max_threads());
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
-    PairBatch& batch = pair_batches_[t];
-    pair_queue_.for_each_taken(t, [&](std::size_t r) {
-      if (observed) compute_pair_region<Viscous, true>(r, batch, sums[r]);
-      else compute_pair_region<Viscous, false>(r, batch, sums[r]);
-    });
-  }
+void Simulation::reduce_pair_contacts() {
+  const std::vector<BlockSums>& sums = pair_sums_;
   pair_spring_energy_ = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {
     pair_spring_energy_ += sums[b].spring;
@@ -864,17 +963,16 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
         dashpot_torque[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
       }
       if constexpr (Observed)
-        observer->on_pair(static_cast<int>(r), {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
+        observer->on_pair(static_cast<int>(block_count(n) + r), {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
                                                 batch.normal_force[k], batch.slip[k]});
     }
   }
 }
 
-void Simulation::gather_and_finish(bool kick) {
-  const bool viscous = !dashpot_force_.empty();
-  if (config_.damping == DampingModel::local && config_.local_damping > 0.0) gather_and_finish_as<Damping::local>(kick);
-  else if (viscous) gather_and_finish_as<Damping::viscous>(kick);
-  else gather_and_finish_as<Damping::none>(kick);
+Simulation::Damping Simulation::damping_model() const noexcept {
+  if (config_.damping == DampingModel::local && config_.local_damping > 0.0) return Damping::local;
+  if (!dashpot_force_.empty()) return Damping::viscous;
+  return Damping::none;
 }
 
 template <Simulation::Damping Model, bool Kick>
@@ -1094,58 +1192,51 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
 }
 
 template <Simulation::Damping Model>
-void Simulation::gather_and_finish_as(bool kick) {
+void Simulation::finish_block(std::size_t b, bool kick) {
   auto& p = particles_;
-  const std::size_t n = p.size();
-  const std::size_t blocks = block_count(n);
-  std::vector<BlockSums>& sums = block_sums_;
-  sums.assign(blocks, BlockSums{});
+  const std::size_t begin = b * kBlock, end = std::min(p.size(), (b + 1) * kBlock);
   const Vec3 g = config_.gravity;
   const bool pair_dashpots = config_.particle_contact.viscous_ratio > 0.0;
+  // The balls with records from earlier pair regions first: gravity and the records are added in
+  // the order of a ball without them (force + m g, then the records), so that finish_balls adds
+  // gravity only to the balls without records.
+  for (std::uint32_t c = cross_ball_start_[b]; c < cross_ball_start_[b + 1]; ++c) {
+    const std::uint32_t i = cross_balls_[c];
+    Vec3 f = p.force[i] + p.mass[i] * g;
+    Vec3 tq = p.torque[i];
+    for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {  // zero when apart
+      const PairTerm& t = pair_terms_[k];
+      f -= t.force;
+      tq += t.partner_torque;
+    }
+    p.force[i] = f;
+    p.torque[i] = tq;
+    if (Model == Damping::viscous && pair_dashpots) {  // the ball-ball law is viscous too
+      Vec3 fd = dashpot_force_[i], md = dashpot_torque_[i];
+      for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {
+        fd -= pair_dashpot_force_[k];
+        md += pair_dashpot_torque_[k];
+      }
+      dashpot_force_[i] = fd;
+      dashpot_torque_[i] = md;
+    }
+  }
+  BlockSums& s = finish_sums_[b];
+  if (kick) finish_balls<Model, true>(begin, end, s);
+  else finish_balls<Model, false>(begin, end, s);
+  // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
+  if (!std::isfinite(0.0 * position_sums_[b].probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
+    for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
+      if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
+            p.force[i].allFinite() && p.torque[i].allFinite()))
+        s.nonfinite = p.id[i];
+}
+
+void Simulation::reduce_finish() {
+  const std::size_t blocks = block_count(particles_.size());
+  const std::vector<BlockSums>& sums = finish_sums_;
   const double dt = config_.dt;
   const double quarter_dt2 = 0.25 * dt * dt;
-
-  block_queue_.reset(static_cast<std::uint32_t>(blocks), omp_get_max_threads());
-#pragma omp parallel
-  {
-    // The balls with records from earlier pair regions first: gravity and the records are added in
-    // the order of a ball without them (force + m g, then the records), so that the block loop below
-    // adds gravity only to the balls without records.
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < cross_balls_.size(); ++c) {
-      const std::uint32_t i = cross_balls_[c];
-      Vec3 f = p.force[i] + p.mass[i] * g;
-      Vec3 tq = p.torque[i];
-      for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {  // zero when apart
-        const PairTerm& t = pair_terms_[k];
-        f -= t.force;
-        tq += t.partner_torque;
-      }
-      p.force[i] = f;
-      p.torque[i] = tq;
-      if (Model == Damping::viscous && pair_dashpots) {  // the ball-ball law is viscous too
-        Vec3 fd = dashpot_force_[i], md = dashpot_torque_[i];
-        for (std::uint32_t k = cross_record_offset_[i]; k < cross_record_offset_[i + 1]; ++k) {
-          fd -= pair_dashpot_force_[k];
-          md += pair_dashpot_torque_[k];
-        }
-        dashpot_force_[i] = fd;
-        dashpot_torque_[i] = md;
-      }
-    }
-    block_queue_.for_each_taken(omp_get_thread_num(), [&](std::size_t b) {
-      const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
-      if (kick) finish_balls<Model, true>(begin, end, sums[b]);
-      else finish_balls<Model, false>(begin, end, sums[b]);
-      // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
-      BlockSums& s = sums[b];
-      if (!std::isfinite(0.0 * position_sums_[b].probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
-        for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
-          if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
-                p.force[i].allFinite() && p.torque[i].allFinite()))
-            s.nonfinite = p.id[i];
-    });
-  }
   BlockSums total;
   double potential = 0.0;  // J, - sum m g.x
   for (std::size_t b = 0; b < blocks; ++b) {
@@ -1176,7 +1267,8 @@ std::size_t Simulation::memory_bytes() const noexcept {
   return particles_.memory_bytes() + neighbours_.memory_bytes() + held(pair_terms_) + held(pair_batches_) + held(wall_batches_) +
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
-         held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(block_sums_) +
+         held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(cross_ball_start_) +
+         held(block_regions_) + held(wall_sums_) + held(pair_sums_) + held(finish_sums_) +
          held(block_loads_);
 }
 

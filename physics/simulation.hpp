@@ -17,6 +17,7 @@
 #include "core/affine_queue.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particle_store.hpp"
+#include "core/round_flags.hpp"
 #include "core/time_step.hpp"
 #include "geometry/wall.hpp"
 #include "physics/contact_observer.hpp"
@@ -160,10 +161,22 @@ class Simulation {
   /// Fills poses_ with the walls' current poses.
   void freeze_wall_poses();
   void index_cross_region_records();
-  void compute_wall_contacts();
-  void compute_pair_contacts();
-  template <bool Viscous>
-  void compute_pair_contacts_as();
+  /// The step's forces and its finish in one parallel region without a barrier: the wall contacts
+  /// block by block, each pair region once the wall contacts of its blocks are done (wall_done_), and
+  /// each block's gather and finish once the pair regions that write to its balls are done
+  /// (block_regions_, region_done_). Then the reductions, in the order of the phases. Kick: the second
+  /// half kick (not at initialise()). Sets walls_done_at_ and pairs_done_at_.
+  void compute_forces_and_finish(bool kick);
+  /// Scratch sizes, the sums' zeroes and the wall poses, before the region.
+  void prepare_wall_contacts();
+  /// The contacts of the balls of block b with the walls (the calling thread's batch).
+  void wall_contacts_of_block(std::size_t b);
+  /// Wall loads, wall spring energy and the step's slip and overlap from the blocks, in block order.
+  void reduce_wall_contacts();
+  /// The pairs of pair region r by the calling thread; dispatches on the law and the observer.
+  void pair_contacts_of_region(std::size_t r);
+  /// Pair spring energy, slip and overlap from the regions, in region order.
+  void reduce_pair_contacts();
   /// The pairs of pair region r (batch: the calling thread's scratch, s: the region's sums);
   /// Observed: tell the observer of every touching pair.
   template <bool Viscous, bool Observed>
@@ -178,9 +191,12 @@ class Simulation {
   template <bool Viscous>
   std::uint32_t take_touching(std::uint32_t first, std::uint32_t end, bool small, PairBatch& batch);
   enum class Damping { none, local, viscous };
-  void gather_and_finish(bool kick);
+  Damping damping_model() const noexcept;
+  /// Block b's gather (the records of its balls from earlier pair regions) and finish_balls().
   template <Damping Model>
-  void gather_and_finish_as(bool kick);
+  void finish_block(std::size_t b, bool kick);
+  /// The ledger's kinetic, gravity and damping terms and the guard's inputs from the blocks.
+  void reduce_finish();
   /// Finishes the step of balls begin .. end - 1 (gravity unless the ball has records, damping, the
   /// second half kick when Kick, kinetic and damping sums into sums).
   template <Damping Model, bool Kick>
@@ -194,7 +210,9 @@ class Simulation {
   std::vector<WallLoad> wall_loads_;
   std::vector<RigidMotion> wall_pose_at_build_;
   std::vector<FrozenPose> poses_;               ///< wall poses of the current step
-  std::vector<BlockSums> block_sums_;           ///< scratch of the reductions
+  std::vector<BlockSums> wall_sums_;            ///< scratch of the reductions: per block
+  std::vector<BlockSums> pair_sums_;            ///< per pair region
+  std::vector<BlockSums> finish_sums_;          ///< per block
   std::vector<PositionSums> position_sums_;     ///< per block, of the current positions
   double largest_move2_ = INFINITY;             ///< m^2, see kick_drift_and_measure()
   std::vector<WallLoad> block_loads_;           ///< scratch: wall loads per block
@@ -240,10 +258,21 @@ class Simulation {
   /// Per neighbour-list entry: its record when the partner lies in another pair region, else kNoRecord.
   LargeArray<std::uint32_t> entry_record_;
   LargeArray<std::uint32_t> cross_balls_;       ///< the particles with records, ascending
+  std::vector<std::uint32_t> cross_ball_start_;  ///< per reduction block: its first entry in cross_balls_
+  /// The pair regions first .. last write to the balls of a block: their own rows and partners, and
+  /// the records of earlier regions' rows. Its finish waits for them (compute_forces_and_finish).
+  struct RegionSpan {
+    std::uint32_t first = 0, last = 0;
+  };
+  std::vector<RegionSpan> block_regions_;       ///< per reduction block, from the list build
+  RoundFlags wall_done_;                        ///< per reduction block: its wall contacts done in round force_round_
+  RoundFlags region_done_;                      ///< per pair region: done in round force_round_
+  std::uint64_t force_round_ = 0;               ///< calls of compute_forces_and_finish()
+  double walls_done_at_ = 0.0, pairs_done_at_ = 0.0;  ///< omp_get_wtime() of the last call (s)
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   AffineQueue pair_queue_;                      ///< hands the pair regions out to the threads
-  AffineQueue block_queue_;                     ///< hands the reduction blocks out to the threads
+  AffineQueue finish_queue_;                    ///< hands the finish of the reduction blocks out to the threads
   std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
   LargeArray<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   LargeArray<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner

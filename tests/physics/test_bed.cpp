@@ -1,5 +1,6 @@
 /// A settling bed of 1000 reference balls: the energy ledger closes, and the trajectory does not depend
 /// on the number of OpenMP threads (DESIGN.md section 3: one race-free strategy, fixed-order reductions).
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <random>
@@ -15,10 +16,11 @@ using namespace pressdem::test;
 
 namespace {
 
-/// 10 x 10 x 10 simple-cubic lattice at spacing 6.99 mm (1e-5 m initial overlaps) in a 70 mm box of
-/// six plane walls, gravity on, local damping 0.14, friction 0.1, dt = 1e-5 s: configs/bed.yaml at a
-/// twentieth of its size. x_major: stored with x as the slowest index (the re-sort's raster is z-major).
-Simulation bed(int resort_every_steps, bool x_major = false) {
+/// n x n x layers simple-cubic lattice at spacing 6.99 mm (1e-5 m initial overlaps) in a box of six
+/// plane walls (7 n mm wide, at least 0.2 m high), gravity on, local damping 0.14, friction 0.1,
+/// dt = 1e-5 s: with n = layers = 10, configs/bed.yaml at a twentieth of its size. x_major: stored
+/// with x as the slowest index (the re-sort's raster is z-major).
+Simulation bed(int resort_every_steps, bool x_major = false, int n = 10, int layers = 10) {
   SimulationConfig config = base_config(0.1);
   config.gravity = Vec3(0.0, 0.0, -9.81);
   config.damping = DampingModel::local;
@@ -27,16 +29,15 @@ Simulation bed(int resort_every_steps, bool x_major = false) {
   config.skin = 0.001;
   config.resort_every_steps = resort_every_steps;
   config.guards.max_energy_residual = 0.05;
-  const int n = 10;
   const double spacing = 0.00699, box = 0.007 * n;
   ParticleStore p;
-  for (int a = 0; a < n; ++a)
+  for (int a = 0; a < (x_major ? n : layers); ++a)
     for (int iy = 0; iy < n; ++iy)
-      for (int b = 0; b < n; ++b) {
+      for (int b = 0; b < (x_major ? layers : n); ++b) {
         const int ix = x_major ? a : b, iz = x_major ? b : a;
         p.add(Vec3(0.003495, 0.003495, 0.003495) + spacing * Vec3(ix, iy, iz), Vec3::Zero(), kRadius, kDensity);
       }
-  return Simulation(config, p, box_walls(box, box, 0.2));
+  return Simulation(config, p, box_walls(box, box, std::max(0.2, 0.0084 * layers)));
 }
 
 std::vector<Vec3> positions_by_id(const Simulation& s) {
@@ -93,6 +94,30 @@ TEST_CASE("1 and 2 threads give the same bed trajectory", "[physics][bed][thread
   CHECK(identical == x1.size());  // the design promises bit-identical results across thread counts
   CHECK(l1.residual() == l2.residual());
   CHECK(l1.slip == l2.slip);
+}
+
+TEST_CASE("1, 2 and 3 threads give the same trajectory of a bed of 14 blocks", "[physics][bed][threads]") {
+  // 12 x 12 x 50 = 7200 balls: 14 blocks of 512 and 16 pair regions of 450, so that the threads hand
+  // wall blocks, pair regions and finished blocks to each other within a step (3 threads on two cores
+  // also wait for each other's regions: Simulation::compute_forces_and_finish).
+  auto trajectory = [](int threads) {
+    omp_set_num_threads(threads);
+    Simulation sim = bed(100, false, 12, 50);
+    sim.run(300);
+    return std::pair{positions_by_id(sim), sim.ledger()};
+  };
+  const auto [x1, l1] = trajectory(1);
+  for (int threads : {2, 3}) {
+    const auto [x, l] = trajectory(threads);
+    REQUIRE(x.size() == x1.size());
+    std::size_t identical = 0;
+    for (std::size_t k = 0; k < x1.size(); ++k) identical += x1[k] == x[k];
+    INFO(threads << " threads: bit-identical positions " << identical << " of " << x1.size());
+    CHECK(identical == x1.size());
+    CHECK(l.residual() == l1.residual());
+    CHECK(l.slip == l1.slip);
+    CHECK(l.kinetic() == l1.kinetic());
+  }
 }
 
 TEST_CASE("re-sorting the particles does not change the bed trajectory beyond round-off", "[physics][bed]") {

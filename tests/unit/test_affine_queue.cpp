@@ -1,5 +1,5 @@
 // AffineQueue: every item handed out exactly once, own share first from the front, the others'
-// from their back, whatever the team size.
+// from their back (or from the ends asked for), whatever the team size.
 #include <omp.h>
 
 #include <catch2/catch.hpp>
@@ -13,9 +13,10 @@ using pressdem::AffineQueue;
 namespace {
 using Items = std::vector<std::size_t>;
 /// The items that thread t takes when it runs alone, in the order it takes them.
-Items drain(AffineQueue& q, int t) {
+Items drain(AffineQueue& q, int t, AffineQueue::End own = AffineQueue::End::front,
+            AffineQueue::End others = AffineQueue::End::back) {
   Items taken;
-  q.for_each_taken(t, [&](std::size_t item) { taken.push_back(item); });
+  for (std::int64_t item; (item = q.next(t, own, others)) >= 0;) taken.push_back(static_cast<std::size_t>(item));
   return taken;
 }
 }  // namespace
@@ -27,6 +28,28 @@ TEST_CASE("a lone thread takes its own share from the front, then the next share
   CHECK(q.next(0) == -1);
   q.reset(10, 3);  // a reset hands everything out again
   CHECK(drain(q, 0) == Items{0, 1, 2, 5, 4, 3, 9, 8, 7, 6});
+}
+
+using End = AffineQueue::End;
+
+TEST_CASE("a lone thread takes each share from the end asked for") {
+  AffineQueue q;
+  q.reset(10, 3);  // shares [0, 3), [3, 6), [6, 10)
+  CHECK(drain(q, 1, End::back, End::front) == Items{5, 4, 3, 6, 7, 8, 9, 0, 1, 2});
+  CHECK(q.next(2, End::back, End::back) == -1);
+  q.reset(10, 3);
+  CHECK(drain(q, 0, End::back, End::back) == Items{2, 1, 0, 5, 4, 3, 9, 8, 7, 6});
+}
+
+TEST_CASE("claims from both ends of one share meet without a gap or a repeat") {
+  AffineQueue q;
+  q.reset(5, 1);
+  CHECK(q.next(0) == 0);
+  CHECK(q.next(0, End::back) == 4);
+  CHECK(q.next(1) == 3);                          // thread 1 has no share: share 0 from its back
+  CHECK(q.next(1, End::front, End::front) == 1);  // or from its front
+  CHECK(q.next(0) == 2);
+  CHECK(q.next(0, End::back) == -1);
 }
 
 TEST_CASE("a thread beyond the shares (a larger team) takes the shares from their back") {
@@ -44,22 +67,26 @@ TEST_CASE("more shares than items: the empty shares are passed over") {
 TEST_CASE("two threads taking at once get every item once") {
   constexpr std::uint32_t kItems = 100000;
   for (int shares : {1, 2, 3, 7}) {
-    AffineQueue q;
-    q.reset(kItems, shares);
-    std::vector<int> taken_by(kItems, -1);
-    std::vector<std::int64_t> count(2, 0);
+    for (bool mixed : {false, true}) {  // mixed: thread 1 takes from the other ends
+      AffineQueue q;
+      q.reset(kItems, shares);
+      std::vector<int> taken_by(kItems, -1);
+      std::vector<std::int64_t> count(2, 0);
 #pragma omp parallel num_threads(2)
-    {
-      const int t = omp_get_thread_num();
-      q.for_each_taken(t, [&](std::size_t item) {
-        taken_by[item] = t;  // each item written by one thread only
-        ++count[static_cast<std::size_t>(t)];
-      });
+      {
+        const int t = omp_get_thread_num();
+        auto body = [&](std::size_t item) {
+          taken_by[item] = t;  // each item written by one thread only
+          ++count[static_cast<std::size_t>(t)];
+        };
+        const End own = mixed && t == 1 ? End::back : End::front, others = mixed && t == 1 ? End::front : End::back;
+        for (std::int64_t item; (item = q.next(t, own, others)) >= 0;) body(static_cast<std::size_t>(item));
+      }
+      INFO("shares " << shares << (mixed ? ", thread 1 from the other ends" : ""));
+      CHECK(count[0] + count[1] == kItems);
+      std::uint32_t missing = 0;
+      for (int t : taken_by) missing += t < 0;
+      CHECK(missing == 0);
     }
-    INFO("shares " << shares);
-    CHECK(count[0] + count[1] == kItems);
-    std::uint32_t missing = 0;
-    for (int t : taken_by) missing += t < 0;
-    CHECK(missing == 0);
   }
 }
