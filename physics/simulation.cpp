@@ -1132,7 +1132,7 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
 #endif
 #pragma omp simd reduction(+ : kinetic_t, kinetic_r, damp_back, damp_forward, gravity_correction)
   for (std::size_t i = first; i < end; ++i) {
-    // A ball with records has its gravity already (gather_and_finish_as); x + 0 * y = x.
+    // A ball with records has its gravity already (finish_block); x + 0 * y = x.
     const double weight = (record[i] == record[i + 1]) * mass[i];
     double f[3], tq[3], v[3], w[3];
     for (int c = 0; c < 3; ++c) {
@@ -1181,7 +1181,7 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
     kinetic_t += 0.5 * mass[i] * (v2 - quarter_dt2 * a2);
     kinetic_r += 0.5 / inv_inertia[i] * (w2 - quarter_dt2 * alpha2);
     // The guard's kinetic energy leaves gravity's uniform acceleration out of the time-centring:
-    // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 in gather_and_finish_as).
+    // |a|^2 - |a - g|^2 = 2 a.g - g^2 (summed here, scaled by m dt^2 / 8 in reduce_finish).
     gravity_correction += mass[i] * (2.0 * ag - g2);
   }
   sums.kinetic_t = kinetic_t;
