@@ -96,8 +96,8 @@ TEST_CASE("1 and 2 threads give the same bed trajectory", "[physics][bed][thread
   CHECK(l1.slip == l2.slip);
 }
 
-TEST_CASE("1, 2 and 3 threads give the same trajectory of a bed of 14 blocks", "[physics][bed][threads]") {
-  // 12 x 12 x 50 = 7200 balls: 14 blocks of 512 and 16 pair regions of 450, so that the threads hand
+TEST_CASE("1, 2 and 3 threads give the same trajectory of a bed of 15 blocks", "[physics][bed][threads]") {
+  // 12 x 12 x 50 = 7200 balls: 15 blocks (14 of 512) and 16 pair regions of 450, so that the threads hand
   // wall blocks, pair regions and finished blocks to each other within a step (3 threads on two cores
   // also wait for each other's regions: Simulation::compute_forces_and_finish).
   auto trajectory = [](int threads) {
