@@ -51,7 +51,8 @@ inline void AffineQueue::reset(std::uint32_t count, int shares) {
 }
 
 inline std::int64_t AffineQueue::next(int t, End own, End others) noexcept {
-  // The claims only split the items; the region's closing barrier orders the work on them.
+  // The claims only split the items; the region's closing barrier (or the caller's done-flags,
+  // core/round_flags.hpp) orders the work on them.
   constexpr std::uint64_t kLow = 0xffffffffu;
   // Takes a share's first item or its last.
   auto take = [](std::atomic<std::uint64_t>& share, End end) -> std::int64_t {

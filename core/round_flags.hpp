@@ -26,14 +26,25 @@ class RoundFlags {
   bool done(std::size_t item, std::uint64_t round) const noexcept {
     return flags_[item].round.load(std::memory_order_acquire) >= round;
   }
-  /// Returns once item is done in round. The item must be in the hands of a running thread (or
-  /// done), else this never returns. Spins briefly, then gives the core away between looks (a team
-  /// larger than the cores).
-  void wait_done(std::size_t item, std::uint64_t round) const noexcept {
-    for (int spins = 0; !done(item, round); ++spins) {
-      if (spins < kSpins) pause();
-      else std::this_thread::yield();
-    }
+  /// Whether items first .. last (inclusive) are all done in round.
+  bool all_done(std::size_t first, std::size_t last, std::uint64_t round) const noexcept {
+    for (std::size_t item = first; item <= last; ++item)
+      if (!done(item, round)) return false;
+    return true;
+  }
+  /// Returns once items first .. last (inclusive) are all done in round. Each must be in the hands of
+  /// a running thread (or done), else this never returns. Spins briefly, then gives the core away
+  /// between looks (a team larger than the cores).
+  void wait_all_done(std::size_t first, std::size_t last, std::uint64_t round) const noexcept {
+    for (std::size_t item = first; item <= last; ++item)
+      for (int spins = 0; !done(item, round);) {
+        if (spins < kSpins) {
+          pause();
+          ++spins;
+        } else {
+          std::this_thread::yield();
+        }
+      }
   }
 
  private:

@@ -186,15 +186,17 @@ void Simulation::kick_drift_and_measure() {
   // Thread t drifts the blocks of its share, whose wall contacts it takes and which it finishes
   // first (compute_forces_and_finish): their lines stay in its core's caches.
 #pragma omp parallel
-  for (std::size_t b = AffineQueue::share_begin(blocks, omp_get_thread_num(), omp_get_num_threads()),
-                   last = AffineQueue::share_begin(blocks, omp_get_thread_num() + 1, omp_get_num_threads());
-       b < last; ++b) {
-    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
-    if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
-    else drift_balls<Move, false>(begin, end, position_sums_[b]);
-    if (viscous) {
-      std::fill(dashpot_force_.begin() + begin, dashpot_force_.begin() + end, Vec3::Zero());
-      std::fill(dashpot_torque_.begin() + begin, dashpot_torque_.begin() + end, Vec3::Zero());
+  {
+    const int t = omp_get_thread_num(), team = omp_get_num_threads();
+    const std::size_t last = AffineQueue::share_begin(blocks, t + 1, team);
+    for (std::size_t b = AffineQueue::share_begin(blocks, t, team); b < last; ++b) {
+      const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+      if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
+      else drift_balls<Move, false>(begin, end, position_sums_[b]);
+      if (viscous) {
+        std::fill(dashpot_force_.begin() + begin, dashpot_force_.begin() + end, Vec3::Zero());
+        std::fill(dashpot_torque_.begin() + begin, dashpot_torque_.begin() + end, Vec3::Zero());
+      }
     }
   }
   largest_move2_ = built ? 0.0 : INFINITY;
@@ -372,8 +374,9 @@ void Simulation::index_cross_region_records() {
   cross_balls_.clear();
   for (std::size_t j = 0; j < n; ++j)
     if (offset[j] != offset[j + 1]) cross_balls_.push_back(static_cast<std::uint32_t>(j));
-  // Per block: its balls' records, and the regions that write to its balls (the regions its balls
-  // lie in, and every earlier region with a partner at or past the block's start).
+  // Per block: its balls with records (the gather visits only those), and the regions that write to
+  // its balls (the regions its balls lie in, and every earlier region with a partner at or past the
+  // block's start).
   const std::size_t blocks = block_count(n);
   cross_ball_start_.assign(blocks + 1, 0);
   block_regions_.assign(blocks, RegionSpan{});
@@ -490,15 +493,10 @@ void Simulation::compute_forces_and_finish(bool kick) {
   std::atomic<std::size_t> wall_blocks_left{blocks}, regions_left{kPairRegions};
   walls_done_at_ = pairs_done_at_ = omp_get_wtime();
   auto finish = [&](std::size_t b) {
-    for (std::uint32_t r = block_regions_[b].first; r <= block_regions_[b].last; ++r) region_done_.wait_done(r, round);
+    region_done_.wait_all_done(block_regions_[b].first, block_regions_[b].last, round);
     if (model == Damping::local) finish_block<Damping::local>(b, kick);
     else if (model == Damping::viscous) finish_block<Damping::viscous>(b, kick);
     else finish_block<Damping::none>(b, kick);
-  };
-  auto finish_ready = [&](std::size_t b) {
-    for (std::uint32_t r = block_regions_[b].first; r <= block_regions_[b].last; ++r)
-      if (!region_done_.done(r, round)) return false;
-    return true;
   };
 #pragma omp parallel
   {
@@ -513,8 +511,7 @@ void Simulation::compute_forces_and_finish(bool kick) {
     // Each wait below ends: every wall block and region is in a running thread's hands.
     for (std::int64_t r; (r = pair_queue_.next(t, AffineQueue::End::back, AffineQueue::End::back)) >= 0;) {
       const std::size_t begin = region_begin(static_cast<std::size_t>(r), n), end = region_begin(static_cast<std::size_t>(r) + 1, n);
-      if (begin < end)
-        for (std::size_t b = begin / kBlock; b <= (end - 1) / kBlock; ++b) wall_done_.wait_done(b, round);
+      if (begin < end) wall_done_.wait_all_done(begin / kBlock, (end - 1) / kBlock, round);
       pair_contacts_of_region(static_cast<std::size_t>(r));
       region_done_.mark_done(static_cast<std::size_t>(r), round);
       if (regions_left.fetch_sub(1, std::memory_order_relaxed) == 1) pairs_done_at_ = omp_get_wtime();
@@ -525,7 +522,7 @@ void Simulation::compute_forces_and_finish(bool kick) {
     std::size_t first_deferred = 0, deferred_count = 0;
     for (std::int64_t taken; (taken = finish_queue_.next(t)) >= 0;) {
       const std::size_t b = static_cast<std::size_t>(taken);
-      if (finish_ready(b)) {
+      if (region_done_.all_done(block_regions_[b].first, block_regions_[b].last, round)) {
         finish(b);
         continue;
       }
@@ -563,109 +560,107 @@ void Simulation::wall_contacts_of_block(std::size_t b) {
   const bool viscous = !dashpot_force_.empty();
   const bool viscous_law = law.viscous_ratio > 0.0;
   ContactObserver* const observer = initialised_ ? observer_ : nullptr;
-  {
-    const int lane = static_cast<int>(b);
-    BlockSums s;
-    WallLoad* block_loads = block_loads_.data() + b * nw;
-    WallBatch& batch = wall_batches_[omp_get_thread_num()];
-    // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
-    // left at zero), the walls' loads and the block's sums.
-    auto book = [&] {
-      if (viscous_law) batch.evaluate<true>(law, dt);
-      else batch.evaluate<false>(law, dt);
-      for (int k = 0; k < batch.count; ++k) {
-        const std::uint32_t i = batch.ball[k];
-        const int w = batch.wall[k];
-        if (batch.slot[k] >= 0) p.wall_history[i][batch.slot[k]].shear = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
-        const Vec3 force(batch.fx[k], batch.fy[k], batch.fz[k]);
-        const Vec3 nrm(batch.nx[k], batch.ny[k], batch.nz[k]);
-        const Vec3 point(batch.px[k], batch.py[k], batch.pz[k]);
-        const Vec3 wall_velocity(batch.wvx[k], batch.wvy[k], batch.wvz[k]);
-        const double arm = batch.arm[k], fraction = batch.overlap[k] / p.radius[i];
-        p.force[i] += force;
-        p.torque[i] += (-arm * nrm).cross(force);
-        WallLoad& load = block_loads[w];
-        load.force -= force;
-        load.torque += (point - poses_[w].offset).cross(-force);
-        load.normal_force += batch.normal_force[k];
-        load.power += force.dot(wall_velocity);
-        ++load.contacts;
-        s.spring += batch.stored[k];
-        s.slip += batch.slip[k];
-        if (viscous) {
-          const Vec3 fd = viscous_law ? Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]) : Vec3(Vec3::Zero());
-          dashpot_force_[i] += fd;
-          dashpot_torque_[i] += (-arm * nrm).cross(fd);
-          s.wall_dashpot_power += fd.dot(wall_velocity);
-        }
-        if (fraction > s.overlap) {
-          s.overlap = fraction;
-          s.overlap_a = p.id[i];
-          s.overlap_b = UINT32_MAX;
-          s.overlap_wall = w;
-        }
-        if (observer)
-          observer->on_wall(lane, {i, w, batch.feature[k], point, nrm, batch.normal_force[k], batch.slip[k]});
+  const int lane = static_cast<int>(b);
+  BlockSums s;
+  WallLoad* block_loads = block_loads_.data() + b * nw;
+  WallBatch& batch = wall_batches_[omp_get_thread_num()];
+  // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
+  // left at zero), the walls' loads and the block's sums.
+  auto book = [&] {
+    if (viscous_law) batch.evaluate<true>(law, dt);
+    else batch.evaluate<false>(law, dt);
+    for (int k = 0; k < batch.count; ++k) {
+      const std::uint32_t i = batch.ball[k];
+      const int w = batch.wall[k];
+      if (batch.slot[k] >= 0) p.wall_history[i][batch.slot[k]].shear = Vec3(batch.sx[k], batch.sy[k], batch.sz[k]);
+      const Vec3 force(batch.fx[k], batch.fy[k], batch.fz[k]);
+      const Vec3 nrm(batch.nx[k], batch.ny[k], batch.nz[k]);
+      const Vec3 point(batch.px[k], batch.py[k], batch.pz[k]);
+      const Vec3 wall_velocity(batch.wvx[k], batch.wvy[k], batch.wvz[k]);
+      const double arm = batch.arm[k], fraction = batch.overlap[k] / p.radius[i];
+      p.force[i] += force;
+      p.torque[i] += (-arm * nrm).cross(force);
+      WallLoad& load = block_loads[w];
+      load.force -= force;
+      load.torque += (point - poses_[w].offset).cross(-force);
+      load.normal_force += batch.normal_force[k];
+      load.power += force.dot(wall_velocity);
+      ++load.contacts;
+      s.spring += batch.stored[k];
+      s.slip += batch.slip[k];
+      if (viscous) {
+        const Vec3 fd = viscous_law ? Vec3(batch.dfx[k], batch.dfy[k], batch.dfz[k]) : Vec3(Vec3::Zero());
+        dashpot_force_[i] += fd;
+        dashpot_torque_[i] += (-arm * nrm).cross(fd);
+        s.wall_dashpot_power += fd.dot(wall_velocity);
       }
-      batch.count = 0;
-    };
-    // Only balls with wall candidates: the others keep the zero force that the kick left them.
-    // A few balls ahead, their wall histories (three cache lines each) and motion are requested:
-    // the balls near walls lie scattered through the storage order.
-    constexpr std::uint32_t kAhead = 8;
-    for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
-      if (c + kAhead < wall_ball_start_[b + 1]) {
-        const std::uint32_t next = wall_balls_[c + kAhead];
-        const char* const slots = reinterpret_cast<const char*>(p.wall_history[next].data());
-        for (std::size_t line = 0; line < sizeof(WallHistory); line += 64) __builtin_prefetch(slots + line);
-        __builtin_prefetch(p.position[next].data());
-        __builtin_prefetch(p.velocity[next].data());
-        __builtin_prefetch(p.omega[next].data());
+      if (fraction > s.overlap) {
+        s.overlap = fraction;
+        s.overlap_a = p.id[i];
+        s.overlap_b = UINT32_MAX;
+        s.overlap_wall = w;
       }
-      const std::uint32_t i = wall_balls_[c];
-      std::uint32_t mask = wall_candidates_[i];
-      WallHistory& history = p.wall_history[i];
-      unsigned touched = 0;
-      const double r = p.radius[i];
-      while (mask) {
-        const int w = std::countr_zero(mask);
-        mask &= mask - 1;
-        const FrozenPose& pose = poses_[w];
-        walls_[w].query(pose, p.position[i], r, [&](const SurfacePoint& sp) {
-          const double overlap = r - sp.distance;
-          const std::int32_t key = w * 8 + sp.feature;
-          int slot = -1, free_slot = -1;
-          for (int k = 0; k < kWallSlots; ++k) {
-            if (history[k].key == key) slot = k;
-            else if (history[k].key < 0 && free_slot < 0 && !(touched & (1u << k))) free_slot = k;
-          }
-          if (slot < 0 && free_slot >= 0) {
-            slot = free_slot;
-            history[slot].key = key;
-            history[slot].shear.setZero();
-          }
-          // Every wall gives at most one point per face (Worm::query, ThreadSolid::query), so no
-          // slot serves two contacts of a step, and a contact may wait in the batch for its booking.
-          if (slot >= 0) touched |= 1u << slot;
-          const Vec3& nrm = sp.normal;
-          const double arm = r - 0.5 * overlap;
-          const Vec3 wall_velocity = pose.velocity_at(sp.point);
-          const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
-          batch.append(i, w, slot, sp.feature, nrm, overlap, vrel, p.mass[i],
-                       slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity);
-          if (batch.count == WallBatch::kSize) book();
-        });
-      }
-      // A ball without candidates had its histories cleared when its mask emptied.
-      for (int k = 0; k < kWallSlots; ++k)
-        if (!(touched & (1u << k)) && history[k].key >= 0) {
-          history[k].key = -1;
-          history[k].shear.setZero();
-        }
+      if (observer)
+        observer->on_wall(lane, {i, w, batch.feature[k], point, nrm, batch.normal_force[k], batch.slip[k]});
     }
-    book();
-    wall_sums_[b] = s;
+    batch.count = 0;
+  };
+  // Only balls with wall candidates: the others keep the zero force that the kick left them.
+  // A few balls ahead, their wall histories (three cache lines each) and motion are requested:
+  // the balls near walls lie scattered through the storage order.
+  constexpr std::uint32_t kAhead = 8;
+  for (std::uint32_t c = wall_ball_start_[b]; c < wall_ball_start_[b + 1]; ++c) {
+    if (c + kAhead < wall_ball_start_[b + 1]) {
+      const std::uint32_t next = wall_balls_[c + kAhead];
+      const char* const slots = reinterpret_cast<const char*>(p.wall_history[next].data());
+      for (std::size_t line = 0; line < sizeof(WallHistory); line += 64) __builtin_prefetch(slots + line);
+      __builtin_prefetch(p.position[next].data());
+      __builtin_prefetch(p.velocity[next].data());
+      __builtin_prefetch(p.omega[next].data());
+    }
+    const std::uint32_t i = wall_balls_[c];
+    std::uint32_t mask = wall_candidates_[i];
+    WallHistory& history = p.wall_history[i];
+    unsigned touched = 0;
+    const double r = p.radius[i];
+    while (mask) {
+      const int w = std::countr_zero(mask);
+      mask &= mask - 1;
+      const FrozenPose& pose = poses_[w];
+      walls_[w].query(pose, p.position[i], r, [&](const SurfacePoint& sp) {
+        const double overlap = r - sp.distance;
+        const std::int32_t key = w * 8 + sp.feature;
+        int slot = -1, free_slot = -1;
+        for (int k = 0; k < kWallSlots; ++k) {
+          if (history[k].key == key) slot = k;
+          else if (history[k].key < 0 && free_slot < 0 && !(touched & (1u << k))) free_slot = k;
+        }
+        if (slot < 0 && free_slot >= 0) {
+          slot = free_slot;
+          history[slot].key = key;
+          history[slot].shear.setZero();
+        }
+        // Every wall gives at most one point per face (Worm::query, ThreadSolid::query), so no
+        // slot serves two contacts of a step, and a contact may wait in the batch for its booking.
+        if (slot >= 0) touched |= 1u << slot;
+        const Vec3& nrm = sp.normal;
+        const double arm = r - 0.5 * overlap;
+        const Vec3 wall_velocity = pose.velocity_at(sp.point);
+        const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
+        batch.append(i, w, slot, sp.feature, nrm, overlap, vrel, p.mass[i],
+                     slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity);
+        if (batch.count == WallBatch::kSize) book();
+      });
+    }
+    // A ball without candidates had its histories cleared when its mask emptied.
+    for (int k = 0; k < kWallSlots; ++k)
+      if (!(touched & (1u << k)) && history[k].key >= 0) {
+        history[k].key = -1;
+        history[k].shear.setZero();
+      }
   }
+  book();
+  wall_sums_[b] = s;
 }
 
 void Simulation::reduce_wall_contacts() {
@@ -900,6 +895,8 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
   const bool small = n <= static_cast<std::size_t>(INT32_MAX);
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
+  // The observer's lane of this region: after the wall blocks' lanes (prepare_wall_contacts).
+  [[maybe_unused]] const int lane = static_cast<int>(block_count(n) + r);
   // The list entries stream from memory once a scene outgrows the caches: their lines are asked
   // for kPrefetchEntries entries ahead of the pair filter, which the hardware's prefetchers alone
   // do not reach in time (docs/performance.md, "2026-12-22"). Sixteen entries at a time: one line
@@ -963,7 +960,7 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
         dashpot_torque[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
       }
       if constexpr (Observed)
-        observer->on_pair(static_cast<int>(block_count(n) + r), {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
+        observer->on_pair(lane, {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
                                                 batch.normal_force[k], batch.slip[k]});
     }
   }

@@ -8,8 +8,9 @@
 /// pair over the half list, in fixed regions of consecutive particles, each region owned by one
 /// thread: a pair inside a region is added to both particles at once, a pair across regions writes
 /// the partner's share into the entry's record; each block of particles then gathers its records in
-/// a fixed order once the regions that write to it are done (compute_forces_and_finish). Only scalar energy sums and wall loads are reduced across threads
-/// (the per-ball loops are SIMD loops whose reductions, `omp simd`, touch only the ledger's sums).
+/// a fixed order once the regions that write to it are done (compute_forces_and_finish). Only scalar
+/// energy sums and wall loads are reduced across threads (the per-ball loops are SIMD loops whose
+/// reductions, `omp simd`, touch only the ledger's sums).
 #include <cmath>
 #include <cstdint>
 #include <vector>

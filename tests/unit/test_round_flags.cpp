@@ -21,13 +21,20 @@ TEST_CASE("an item is done in the round it was marked in and in every earlier on
   CHECK_FALSE(flags.done(1, 6));  // the next round needs no reset
   CHECK_FALSE(flags.done(0, 5));
   CHECK_FALSE(flags.done(2, 5));
-  flags.wait_done(1, 5);  // returns at once
+  CHECK_FALSE(flags.all_done(0, 2, 5));
+  flags.mark_done(0, 6);
+  flags.mark_done(2, 5);
+  CHECK(flags.all_done(0, 2, 5));
+  CHECK_FALSE(flags.all_done(0, 2, 6));
+  CHECK(flags.all_done(0, 0, 6));
+  flags.wait_all_done(0, 2, 5);  // returns at once
 }
 
 TEST_CASE("a waiting thread sees the data written before each mark, round after round") {
   // Thread 0 fills item k's slot with round-dependent values and marks it; thread 1 waits for each
-  // item in turn and checks the whole slot. Without the release / acquire pair the reads could see
-  // the previous round's values (the check is against the current round's).
+  // item in turn and checks the whole slot against the current round's values. A wait that returned
+  // before the mark, or a mark the compiler moved before the writes, shows as a wrong value (on x86
+  // the hardware itself keeps stores in order, so a missing fence alone would not show here).
   constexpr std::size_t kItems = 64, kSlot = 32;
   constexpr std::uint64_t kRounds = 200;
   RoundFlags flags;
@@ -46,11 +53,11 @@ TEST_CASE("a waiting thread sees the data written before each mark, round after 
     for (std::uint64_t round = 1; round <= kRounds; ++round)
       for (std::size_t k = 0; k < kItems; ++k) {
         if (t == 0) {
-          if (round > 1 && team == 2) read.wait_done(k, round - 1);
+          if (round > 1 && team == 2) read.wait_all_done(k, k, round - 1);
           for (std::size_t c = 0; c < kSlot; ++c) data[k * kSlot + c] = round * 1000 + c;
           flags.mark_done(k, round);
         } else {
-          flags.wait_done(k, round);
+          flags.wait_all_done(k, k, round);
           for (std::size_t c = 0; c < kSlot; ++c) wrong += data[k * kSlot + c] != round * 1000 + c;
           read.mark_done(k, round);
         }
