@@ -14,11 +14,13 @@ namespace pressdem {
 
 class RoundFlags {
  public:
-  /// Room for items 0 .. count - 1, none of them done in any round >= 1. Call outside the
-  /// parallel region.
+  /// Items 0 .. count - 1, none of them done in a round after the latest one marked. Allocates only
+  /// when count exceeds every earlier count. Call outside the parallel region.
   void resize(std::size_t count) {
-    if (count == count_) return;
-    flags_ = std::make_unique<Flag[]>(count);
+    if (count > capacity_) {
+      flags_ = std::make_unique<Flag[]>(count);
+      capacity_ = count;
+    }
     count_ = count;
   }
   std::size_t size() const noexcept { return count_; }
@@ -59,7 +61,7 @@ class RoundFlags {
     std::atomic<std::uint64_t> round{0};
   };
   std::unique_ptr<Flag[]> flags_;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0, capacity_ = 0;
 };
 
 }  // namespace pressdem

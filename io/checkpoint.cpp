@@ -13,7 +13,7 @@ namespace pressdem {
 
 namespace {
 
-constexpr char kMagic[16] = "PRESSDEM-CKPT-2";
+constexpr char kMagic[16] = "PRESSDEM-CKPT-3";
 
 class Writer {
  public:
@@ -179,6 +179,7 @@ void write_checkpoint(const std::string& path, const RunState& state) {
   w.pod(s.gravity_potential0);
   w.pod(s.step);
   w.pod(s.time);
+  w.pods(s.region_start);
   w.pods(state.servos);
   w.pod(static_cast<std::uint8_t>(state.has_measurements));
   const WindowAccumulator& a = state.window;
@@ -218,6 +219,12 @@ RunState read_checkpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open checkpoint");
   std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  constexpr std::size_t kFamily = sizeof "PRESSDEM-CKPT-" - 1;  // the header without its version
+  if (data.size() >= sizeof kMagic && std::memcmp(data.data(), kMagic, kFamily) == 0 &&
+      std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
+    throw std::runtime_error(path + ": checkpoint of another format (" +
+                             std::string(data.data(), strnlen(data.data(), sizeof kMagic)) + "; this build reads " +
+                             kMagic + "): continue it with the build that wrote it");
   if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     throw std::runtime_error(path + ": not a pressdem checkpoint (bad header)");
   Reader r(std::vector<char>(data.begin() + sizeof kMagic, data.end()), path);
@@ -258,6 +265,7 @@ RunState read_checkpoint(const std::string& path) {
   s.gravity_potential0 = r.pod<double>();
   s.step = r.pod<std::uint64_t>();
   s.time = r.pod<double>();
+  s.region_start = r.pods<std::uint32_t>();
   state.servos = r.pods<ServoState>();
   state.has_measurements = r.pod<std::uint8_t>() != 0;
   WindowAccumulator& a = state.window;

@@ -1,5 +1,6 @@
 #include "physics/simulation.hpp"
 
+#include "core/balanced_split.hpp"
 #include "physics/flat_components.hpp"
 #include "physics/four_lanes.hpp"
 
@@ -23,11 +24,21 @@ namespace pressdem {
 
 namespace {
 
-/// Reductions are done over fixed blocks of particles combined in block order, so every sum is
-/// the same whatever the number of threads.
+/// Reductions are done over blocks of particles combined in block order, so every sum is the same
+/// whatever the number of threads. Each pair region is cut into blocks of about this many particles
+/// (at most kBlock + kAlign - 1, Simulation::cut_blocks()).
 constexpr std::size_t kBlock = 512;
 
-std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+/// Region and block borders are multiples of this many particles: eight doubles (one cache line) of
+/// a per-particle scalar, eight Vec3 (three lines) of a vector, so threads working on neighbouring
+/// blocks share no line of the per-particle arrays; also the AVX-512 loops' lane count.
+constexpr std::size_t kAlign = 8;
+
+/// What a particle costs a step, for splitting it into pair regions of equal cost (the threads take
+/// whole regions): per particle (drift and finish), per entry of its list row (filter, and the law
+/// when touching) and per wall that may touch it (the wall contact). Nanoseconds on one thread of the
+/// 20 x 20 x 50 bed of bench/bed_throughput (docs/performance.md, "2026-12-22, third stop").
+constexpr std::uint64_t kParticleCost = 5, kEntryCost = 11, kWallCost = 27;
 
 // The SIMD loops read a std::vector<Vec3> as plain x, y, z components, ball after ball.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
@@ -58,15 +69,12 @@ PlainBalls plain_balls(ParticleStore& p) {
 constexpr std::size_t kPairRegions = 16;
 
 /// How many blocks a thread's finish may put off while their pair regions are in another thread's
-/// hands: the blocks of about three regions of the 20 x 20 x 50 bed (40 blocks).
+/// hands: the blocks of about three regions of the 20 x 20 x 50 bed (48 blocks).
 constexpr std::size_t kDeferredBlocks = 8;
 
 /// How far ahead of the pair filter the list entries' lines are prefetched (entries): about two
 /// batches of touching pairs.
 constexpr std::uint32_t kPrefetchEntries = 128;
-
-/// First storage slot of pair region r (of kPairRegions) for n particles.
-std::size_t region_begin(std::size_t r, std::size_t n) { return r * n / kPairRegions; }
 
 /// Local damping's term -magnitude sign(rate) (magnitude >= 0) as two selects instead of an integer
 /// sign, which g++ vectorises with fewer instructions: -magnitude for rate > 0, +magnitude for
@@ -117,7 +125,7 @@ void Simulation::initialise() {
   // Start in cell order (as after every re-sort), not in the order the scene listed the balls.
   if (config_.resort_every_steps > 0) particles_.permute(neighbours_.cell_order(particles_));
   neighbours_.build(particles_);
-  after_list_build();
+  after_list_build(INFINITY, true);
   kick_drift_and_measure<false>();
   compute_forces_and_finish(false);
   ledger_.spring = pair_spring_energy_ + wall_spring_energy_;
@@ -174,7 +182,7 @@ void Simulation::step() {
 template <bool Move>
 void Simulation::kick_drift_and_measure() {
   const std::size_t n = particles_.size();
-  const std::size_t blocks = block_count(n);
+  const std::size_t blocks = block_count();
   const bool built = neighbours_.reference_position.size() == n;
   position_sums_.assign(blocks, PositionSums{});
   // The step's forces are summed from zero: wall contacts (of the balls with candidates only), pairs, gather.
@@ -184,13 +192,13 @@ void Simulation::kick_drift_and_measure() {
     dashpot_torque_.resize(n);
   }
   // Thread t drifts the blocks of its share, whose wall contacts it takes and which it finishes
-  // first (compute_forces_and_finish): their lines stay in its core's caches.
+  // (compute_forces_and_finish): their lines stay in its core's caches.
 #pragma omp parallel
   {
     const int t = omp_get_thread_num(), team = omp_get_num_threads();
-    const std::size_t last = AffineQueue::share_begin(blocks, t + 1, team);
-    for (std::size_t b = AffineQueue::share_begin(blocks, t, team); b < last; ++b) {
-      const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+    const std::size_t last = share_first_block(t + 1, team);
+    for (std::size_t b = share_first_block(t, team); b < last; ++b) {
+      const std::size_t begin = block_start_[b], end = block_start_[b + 1];
       if (built) drift_balls<Move, true>(begin, end, position_sums_[b]);
       else drift_balls<Move, false>(begin, end, position_sums_[b]);
       if (viscous) {
@@ -199,8 +207,16 @@ void Simulation::kick_drift_and_measure() {
       }
     }
   }
+  // Summed here, in block order: a list build before the forces may cut the particles into other blocks.
   largest_move2_ = built ? 0.0 : INFINITY;
-  for (const PositionSums& s : position_sums_) largest_move2_ = std::max(largest_move2_, s.moved2);
+  drift_potential_ = 0.0;
+  double probe = 0.0;
+  for (const PositionSums& s : position_sums_) {
+    largest_move2_ = std::max(largest_move2_, s.moved2);
+    drift_potential_ += s.potential;
+    probe += s.probe;
+  }
+  positions_finite_ = std::isfinite(probe);
 }
 
 template <bool Move, bool Built>
@@ -342,11 +358,13 @@ void Simulation::maintain_neighbours() {
     ball_moved = INFINITY;  // the clearances belong to the old storage order
   }
   neighbours_.build(particles_);
-  after_list_build(ball_moved);
+  after_list_build(ball_moved, resort);
 }
 
-void Simulation::after_list_build(double ball_moved) {
+void Simulation::after_list_build(double ball_moved, bool split) {
   update_wall_candidates(ball_moved);
+  if (split) split_work();
+  list_wall_balls();
   index_cross_region_records();
   wall_pose_at_build_.clear();
   for (const Wall& w : walls_) wall_pose_at_build_.push_back(w.motion);
@@ -361,8 +379,8 @@ void Simulation::index_cross_region_records() {
   std::array<std::size_t, kPairRegions> reach{};
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
-    const std::size_t region_end = region_begin(r + 1, n);
-    for (std::size_t i = region_begin(r, n); i < region_end; ++i)
+    const std::size_t region_end = region_start_[r + 1];
+    for (std::size_t i = region_start_[r]; i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e)
         if (const std::uint32_t j = nl.partner[e]; j >= region_end) {
 #pragma omp atomic
@@ -375,21 +393,22 @@ void Simulation::index_cross_region_records() {
   for (std::size_t j = 0; j < n; ++j)
     if (offset[j] != offset[j + 1]) cross_balls_.push_back(static_cast<std::uint32_t>(j));
   // Per block: its balls with records (the gather visits only those), and the regions that write to
-  // its balls (the regions its balls lie in, and every earlier region with a partner at or past the
+  // its balls (the region it lies in, and every earlier region with a partner at or past the
   // block's start).
-  const std::size_t blocks = block_count(n);
+  const std::size_t blocks = block_count();
   cross_ball_start_.assign(blocks + 1, 0);
   block_regions_.assign(blocks, RegionSpan{});
   std::size_t c = 0;
+  std::uint32_t region = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t begin = b * kBlock, end = std::min(n, (b + 1) * kBlock);
+    const std::size_t begin = block_start_[b], end = block_start_[b + 1];
     while (c < cross_balls_.size() && cross_balls_[c] < end) ++c;
     cross_ball_start_[b + 1] = static_cast<std::uint32_t>(c);
+    while (region_first_block_[region + 1] <= b) ++region;
     RegionSpan& span = block_regions_[b];
-    while (region_begin(span.last + 1, n) < end) ++span.last;  // the region of ball end - 1
-    span.first = span.last;
-    for (std::uint32_t r = 0; r < span.last; ++r)
-      if (region_begin(r + 1, n) > begin || reach[r] > begin) {
+    span.first = span.last = region;
+    for (std::uint32_t r = 0; r < region; ++r)
+      if (reach[r] > begin) {
         span.first = r;
         break;
       }
@@ -399,8 +418,8 @@ void Simulation::index_cross_region_records() {
   entry_record_.resize(nl.pair_count());
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
-    const std::size_t region_end = region_begin(r + 1, n);
-    for (std::size_t i = region_begin(r, n); i < region_end; ++i)
+    const std::size_t region_end = region_start_[r + 1];
+    for (std::size_t i = region_start_[r]; i < region_end; ++i)
       for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {
         const std::uint32_t j = nl.partner[e];
         entry_record_[e] = j >= region_end ? offset[j] + (nl.reverse_slot[e] - nl.reverse_offset[j]) : kNoRecord;
@@ -457,19 +476,52 @@ void Simulation::update_wall_candidates(double ball_moved) {
     if (mask == 0)
       for (WallHistorySlot& slot : particles_.wall_history[i]) slot = WallHistorySlot{};
   }
-  const std::size_t blocks = block_count(n);
+}
+
+std::size_t Simulation::share_first_block(int s, int team) const noexcept {
+  return region_first_block_[AffineQueue::share_begin(kPairRegions, s, team)];
+}
+
+void Simulation::split_work() {
+  const std::size_t n = particles_.size();
+  const NeighbourList& nl = neighbours_;
+  balanced_borders(n, kPairRegions, kAlign, [&](std::size_t i) {
+    return kParticleCost + kEntryCost * (nl.row_offset[i + 1] - nl.row_offset[i]) +
+           kWallCost * static_cast<std::uint64_t>(std::popcount(wall_candidates_[i]));
+  }, region_start_);
+  cut_blocks();
+}
+
+void Simulation::cut_blocks() {
+  // At most one block per kBlock particles and one more per region: reserved, so that a re-sort with
+  // more blocks than before allocates nothing in the step loop.
+  const std::size_t most = particles_.size() / kBlock + kPairRegions + 1;
+  for (auto* v : {&block_start_, &wall_ball_start_, &cross_ball_start_}) v->reserve(most);
+  for (auto* v : {&wall_sums_, &finish_sums_}) v->reserve(most);
+  position_sums_.reserve(most);
+  block_regions_.reserve(most);
+  block_loads_.reserve(most * walls_.size());
+  block_start_.assign(1, 0);
+  region_first_block_.assign(kPairRegions + 1, 0);
+  for (std::size_t r = 0; r < kPairRegions; ++r) {
+    even_pieces(region_start_[r], region_start_[r + 1], kBlock, kAlign, block_start_);
+    region_first_block_[r + 1] = static_cast<std::uint32_t>(block_start_.size() - 1);
+  }
+}
+
+void Simulation::list_wall_balls() {
+  const std::size_t blocks = block_count();
   wall_balls_.clear();
   wall_ball_start_.assign(blocks + 1, 0);
   for (std::size_t b = 0; b < blocks; ++b) {
-    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+    for (std::size_t i = block_start_[b]; i < block_start_[b + 1]; ++i)
       if (wall_candidates_[i]) wall_balls_.push_back(static_cast<std::uint32_t>(i));
     wall_ball_start_[b + 1] = static_cast<std::uint32_t>(wall_balls_.size());
   }
 }
 
 void Simulation::compute_forces_and_finish(bool kick) {
-  const std::size_t n = particles_.size();
-  const std::size_t blocks = block_count(n);
+  const std::size_t blocks = block_count();
   const int threads = omp_get_max_threads();
   // Scratch reused from step to step: no allocation in the step loop once sizes are reached.
   prepare_wall_contacts();
@@ -480,16 +532,17 @@ void Simulation::compute_forces_and_finish(bool kick) {
   region_done_.resize(kPairRegions);
   const std::uint64_t round = ++force_round_;
   const Damping model = damping_model();
-  // Each thread takes the wall contacts of its share of the blocks (the drift's), then the pair
-  // regions of its share from the back (those over its freshest blocks first) and the others' from
-  // their back (the next their owner would take), then the finish of its blocks from the front (the
-  // region done last) and the others' from their back. A region waits for the wall contacts of its
-  // blocks, a block's finish for the regions that write to its balls (block_regions_). So a thread
-  // through with one phase goes on with the next without a barrier, and one whose core runs slower in
-  // this step (another tenant on a shared host) takes fewer regions and blocks. No result depends
-  // on the thread (docs/performance.md, "2026-12-22, second stop").
+  // Thread t owns the pair regions of its share and their blocks (share_first_block): it takes the
+  // wall contacts of its blocks (the drift's), then the pair regions of its share from the back
+  // (those over its freshest blocks first) and the others' from their back (the next their owner
+  // would take), then the finish of its blocks. A region waits for the wall contacts of its blocks, a
+  // block's finish for the regions that write to its balls (block_regions_). So a thread through with
+  // one phase goes on with the next without a barrier, and one whose core runs slower in this step
+  // (another tenant on a shared host) takes fewer regions. The regions are of equal cost
+  // (split_work), so the shares end together; a block finished by another thread would cost both
+  // threads more in moved cache lines, then and at the next drift, than it saves. No result depends
+  // on the thread (docs/performance.md, "2026-12-22, second and third stops").
   pair_queue_.reset(kPairRegions, threads);
-  finish_queue_.reset(static_cast<std::uint32_t>(blocks), threads);
   std::atomic<std::size_t> wall_blocks_left{blocks}, regions_left{kPairRegions};
   walls_done_at_ = pairs_done_at_ = omp_get_wtime();
   auto finish = [&](std::size_t b) {
@@ -502,16 +555,16 @@ void Simulation::compute_forces_and_finish(bool kick) {
   {
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
-    for (std::size_t b = AffineQueue::share_begin(blocks, t, team), last = AffineQueue::share_begin(blocks, t + 1, team);
-         b < last; ++b) {
+    const std::size_t own_first = share_first_block(t, team), own_end = share_first_block(t + 1, team);
+    for (std::size_t b = own_first; b < own_end; ++b) {
       wall_contacts_of_block(b);
       wall_done_.mark_done(b, round);
       if (wall_blocks_left.fetch_sub(1, std::memory_order_relaxed) == 1) walls_done_at_ = omp_get_wtime();
     }
     // Each wait below ends: every wall block and region is in a running thread's hands.
     for (std::int64_t r; (r = pair_queue_.next(t, AffineQueue::End::back, AffineQueue::End::back)) >= 0;) {
-      const std::size_t begin = region_begin(static_cast<std::size_t>(r), n), end = region_begin(static_cast<std::size_t>(r) + 1, n);
-      if (begin < end) wall_done_.wait_all_done(begin / kBlock, (end - 1) / kBlock, round);
+      const std::size_t first = region_first_block_[r], end = region_first_block_[r + 1];
+      if (first < end) wall_done_.wait_all_done(first, end - 1, round);
       pair_contacts_of_region(static_cast<std::size_t>(r));
       region_done_.mark_done(static_cast<std::size_t>(r), round);
       if (regions_left.fetch_sub(1, std::memory_order_relaxed) == 1) pairs_done_at_ = omp_get_wtime();
@@ -520,8 +573,7 @@ void Simulation::compute_forces_and_finish(bool kick) {
     // kDeferredBlocks of them in the order taken, while the thread finishes the next ones.
     std::array<std::size_t, kDeferredBlocks> deferred;
     std::size_t first_deferred = 0, deferred_count = 0;
-    for (std::int64_t taken; (taken = finish_queue_.next(t)) >= 0;) {
-      const std::size_t b = static_cast<std::size_t>(taken);
+    for (std::size_t b = own_first; b < own_end; ++b) {
       if (region_done_.all_done(block_regions_[b].first, block_regions_[b].last, round)) {
         finish(b);
         continue;
@@ -542,7 +594,7 @@ void Simulation::compute_forces_and_finish(bool kick) {
 }
 
 void Simulation::prepare_wall_contacts() {
-  const std::size_t blocks = block_count(particles_.size());
+  const std::size_t blocks = block_count();
   wall_sums_.assign(blocks, BlockSums{});
   block_loads_.assign(blocks * walls_.size(), WallLoad{});
   // Lanes: the wall blocks', then the pair regions' (both may report at once).
@@ -664,7 +716,7 @@ void Simulation::wall_contacts_of_block(std::size_t b) {
 }
 
 void Simulation::reduce_wall_contacts() {
-  const std::size_t blocks = block_count(particles_.size());
+  const std::size_t blocks = block_count();
   const std::size_t nw = walls_.size();
   const std::vector<BlockSums>& sums = wall_sums_;
   const std::vector<WallLoad>& loads = block_loads_;
@@ -889,14 +941,14 @@ void Simulation::compute_pair_region(std::size_t r, PairBatch& batch, BlockSums&
   ContactObserver* const observer = observer_;
 
   // Batch after batch of the region's touching entries, in list order.
-  const std::uint32_t first = neighbours_.row_offset[region_begin(r, n)];
-  const std::size_t region_end = region_begin(r + 1, n);
+  const std::uint32_t first = neighbours_.row_offset[region_start_[r]];
+  const std::size_t region_end = region_start_[r + 1];
   const std::uint32_t end = neighbours_.row_offset[region_end];
   if (first == end) return;  // no entries (and maybe no balls): nothing to clear or to book
   const bool small = n <= static_cast<std::size_t>(INT32_MAX);
   const PairBatch::Sources sources{v->data(), w->data(), mass, shear->data(), small, n};
   // The observer's lane of this region: after the wall blocks' lanes (prepare_wall_contacts).
-  [[maybe_unused]] const int lane = static_cast<int>(block_count(n) + r);
+  [[maybe_unused]] const int lane = static_cast<int>(block_count() + r);
   // The list entries stream from memory once a scene outgrows the caches: their lines are asked
   // for kPrefetchEntries entries ahead of the pair filter, which the hardware's prefetchers alone
   // do not reach in time (docs/performance.md, "2026-12-22"). Sixteen entries at a time: one line
@@ -1191,7 +1243,7 @@ void Simulation::finish_balls(std::size_t begin, std::size_t end, BlockSums& sum
 template <Simulation::Damping Model>
 void Simulation::finish_block(std::size_t b, bool kick) {
   auto& p = particles_;
-  const std::size_t begin = b * kBlock, end = std::min(p.size(), (b + 1) * kBlock);
+  const std::size_t begin = block_start_[b], end = block_start_[b + 1];
   const Vec3 g = config_.gravity;
   const bool pair_dashpots = config_.particle_contact.viscous_ratio > 0.0;
   // The balls with records from earlier pair regions first: gravity and the records are added in
@@ -1222,7 +1274,7 @@ void Simulation::finish_block(std::size_t b, bool kick) {
   if (kick) finish_balls<Model, true>(begin, end, s);
   else finish_balls<Model, false>(begin, end, s);
   // Velocities, spins, forces and torques all enter the kinetic sums, positions the probe.
-  if (!std::isfinite(0.0 * position_sums_[b].probe + s.kinetic_t + s.kinetic_r + s.gravity_correction))
+  if (!positions_finite_ || !std::isfinite(s.kinetic_t + s.kinetic_r + s.gravity_correction))
     for (std::size_t i = begin; i < end && s.nonfinite == UINT32_MAX; ++i)
       if (!(p.position[i].allFinite() && p.velocity[i].allFinite() && p.omega[i].allFinite() &&
             p.force[i].allFinite() && p.torque[i].allFinite()))
@@ -1230,16 +1282,15 @@ void Simulation::finish_block(std::size_t b, bool kick) {
 }
 
 void Simulation::reduce_finish() {
-  const std::size_t blocks = block_count(particles_.size());
+  const std::size_t blocks = block_count();
   const std::vector<BlockSums>& sums = finish_sums_;
   const double dt = config_.dt;
   const double quarter_dt2 = 0.25 * dt * dt;
   BlockSums total;
-  double potential = 0.0;  // J, - sum m g.x
+  const double potential = drift_potential_;  // J, - sum m g.x
   for (std::size_t b = 0; b < blocks; ++b) {
     total.kinetic_t += sums[b].kinetic_t;
     total.kinetic_r += sums[b].kinetic_r;
-    potential += position_sums_[b].potential;
     total.damp_back += sums[b].damp_back;
     total.damp_forward += sums[b].damp_forward;
     total.gravity_correction += sums[b].gravity_correction;
@@ -1265,7 +1316,7 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(pair_dashpot_force_) + held(pair_dashpot_torque_) + held(dashpot_force_) + held(dashpot_torque_) +
          held(wall_candidates_) + held(wall_clearance_) + held(wall_balls_) + held(wall_ball_start_) +
          held(cross_record_offset_) + held(entry_record_) + held(cross_balls_) + held(cross_ball_start_) +
-         held(block_regions_) + held(wall_sums_) + held(pair_sums_) + held(finish_sums_) +
+         held(block_regions_) + held(block_start_) + held(wall_sums_) + held(pair_sums_) + held(finish_sums_) +
          held(block_loads_);
 }
 
@@ -1346,6 +1397,7 @@ SimulationState Simulation::save_state() const {
   s.gravity_potential0 = gravity_potential0_;
   s.step = step_;
   s.time = time_;
+  s.region_start = region_start_;
   return s;
 }
 
@@ -1353,6 +1405,12 @@ void Simulation::restore_state(const SimulationState& s) {
   if (s.wall_motion.size() != walls_.size())
     throw std::invalid_argument("checkpoint has " + std::to_string(s.wall_motion.size()) + " walls, the scene " +
                                 std::to_string(walls_.size()));
+  const std::size_t n = s.particles.size();
+  const std::vector<std::uint32_t>& borders = s.region_start;
+  if (borders.size() != kPairRegions + 1 || borders.front() != 0 || borders.back() != n ||
+      !std::is_sorted(borders.begin(), borders.end()))
+    throw std::invalid_argument("checkpoint's pair regions are not " + std::to_string(kPairRegions) +
+                                " ascending ranges over its " + std::to_string(n) + " particles");
   particles_ = s.particles;
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     walls_[k].motion = s.wall_motion[k];
@@ -1374,7 +1432,9 @@ void Simulation::restore_state(const SimulationState& s) {
       for (const auto& [high, shear] : by_low[std::min(a, b)])
         if (high == std::max(a, b)) nl.shear[e] = a < b ? shear : Vec3(-shear);
     }
-  after_list_build();
+  region_start_ = borders;
+  cut_blocks();
+  after_list_build(INFINITY, false);
   previous_wall_power_ = s.previous_wall_power;
   ledger_ = s.ledger;
   previous_damping_power_forward_ = s.previous_damping_power_forward;

@@ -72,6 +72,9 @@ struct SimulationState {
   double gravity_potential0 = 0.0;
   std::uint64_t step = 0;
   double time = 0.0;
+  /// First particle of each pair region and the end (Simulation::split_work()): the regions decide
+  /// the summation order of the forces, so a restart carries them on until the next re-sort.
+  std::vector<std::uint32_t> region_start;
 };
 
 /// Receives control over wall velocities once per step, after the forces of the step are known.
@@ -148,19 +151,34 @@ class Simulation {
     std::uint32_t a = 0, b = 0;  ///< ids; b = UINT32_MAX for a wall contact
     int wall = -1;
   };
-  /// With Move: half kick and drift of every ball. Always: the position sums of every block
-  /// (position_sums_) and the largest squared displacement since the list build (largest_move2_).
+  /// With Move: half kick and drift of every ball. Always: the largest squared displacement since
+  /// the list build (largest_move2_), the gravity potential (drift_potential_) and whether every
+  /// position is finite (positions_finite_), summed over the blocks in block order.
   template <bool Move>
   void kick_drift_and_measure();
   /// kick_drift_and_measure() of balls begin .. end - 1; Built: the list's reference positions exist.
   template <bool Move, bool Built>
   void drift_balls(std::size_t begin, std::size_t end, PositionSums& sums);
   void maintain_neighbours();
-  /// Derived state of a new list: wall candidates, cross-region records, wall poses at build.
-  /// ball_moved: the largest ball displacement since the previous build (m), infinite when the
-  /// particles were re-ordered or no previous build exists.
-  void after_list_build(double ball_moved = INFINITY);
+  /// Derived state of a new list: wall candidates, (with split) new pair regions, the wall candidates
+  /// per block, cross-region records, wall poses at build. ball_moved: the largest ball displacement
+  /// since the previous build (m), infinite when the particles were re-ordered or no previous build
+  /// exists.
+  void after_list_build(double ball_moved, bool split);
   void update_wall_candidates(double ball_moved);
+  /// Cuts the particles into pair regions of equal cost (region_start_: balanced_borders() of a cost
+  /// per particle from its list row and its wall candidates), then cut_blocks(). Only at the start and
+  /// at a re-sort, so the regions (which decide the summation order) are a function of the trajectory
+  /// alone: the same for every thread count and for a run restarted from a checkpoint.
+  void split_work();
+  /// Cuts each pair region into blocks of about kBlock particles (block_start_, region_first_block_).
+  void cut_blocks();
+  /// wall_balls_ and wall_ball_start_ from the wall candidates and the blocks.
+  void list_wall_balls();
+  std::size_t block_count() const noexcept { return block_start_.size() - 1; }
+  /// First block of the pair regions of share s (0 <= s <= team) of a team of `team` threads: the
+  /// blocks whose drift, wall contacts and finish thread s takes.
+  std::size_t share_first_block(int s, int team) const noexcept;
   /// Fills poses_ with the walls' current poses.
   void freeze_wall_poses();
   void index_cross_region_records();
@@ -216,8 +234,10 @@ class Simulation {
   std::vector<BlockSums> wall_sums_;            ///< scratch of the reductions: per block
   std::vector<BlockSums> pair_sums_;            ///< per pair region
   std::vector<BlockSums> finish_sums_;          ///< per block
-  std::vector<PositionSums> position_sums_;     ///< per block, of the current positions
+  std::vector<PositionSums> position_sums_;     ///< scratch of the drift: per block, of the current positions
   double largest_move2_ = INFINITY;             ///< m^2, see kick_drift_and_measure()
+  double drift_potential_ = 0.0;                ///< - sum m g.x of the current positions (J)
+  bool positions_finite_ = true;                ///< every coordinate of the current positions is finite
   std::vector<WallLoad> block_loads_;           ///< scratch: wall loads per block
   NeighbourList neighbours_;
   EnergyLedger ledger_;
@@ -229,6 +249,9 @@ class Simulation {
   /// list build (m), rounded down. A wall that was far away needs no exact query at the next build
   /// while the bound minus the ball's and the wall's motion since then still exceeds half the skin.
   LargeArray<float> wall_clearance_;
+  std::vector<std::uint32_t> region_start_;     ///< pair region r: particles region_start_[r] .. region_start_[r + 1] - 1
+  std::vector<std::uint32_t> region_first_block_;  ///< pair region r: blocks region_first_block_[r] .. [r + 1] - 1
+  std::vector<std::uint32_t> block_start_{0};  ///< reduction block b: particles block_start_[b] .. block_start_[b + 1] - 1
   LargeArray<std::uint32_t> wall_balls_;       ///< the particles with wall candidates, ascending
   std::vector<std::uint32_t> wall_ball_start_;  ///< per reduction block: its first entry in wall_balls_
   /// What one neighbour-list entry across pair regions contributes to its partner in the current
@@ -275,7 +298,6 @@ class Simulation {
   static constexpr std::uint32_t kNoRecord = UINT32_MAX;
   std::vector<PairBatch> pair_batches_;         ///< scratch: one batch of touching pairs per thread
   AffineQueue pair_queue_;                      ///< hands the pair regions out to the threads
-  AffineQueue finish_queue_;                    ///< hands the finish of the reduction blocks out to the threads
   std::vector<WallBatch> wall_batches_;         ///< scratch: one batch of wall contacts per thread
   LargeArray<Vec3> pair_dashpot_force_;        ///< per record, viscous ball-ball law only: dashpot part of the force (N)
   LargeArray<Vec3> pair_dashpot_torque_;       ///< per record, viscous ball-ball law only: its torque on the partner

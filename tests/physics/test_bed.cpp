@@ -121,8 +121,10 @@ TEST_CASE("1, 2 and 3 threads give the same trajectory of a bed of 15 blocks", "
 }
 
 TEST_CASE("re-sorting the particles does not change the bed trajectory beyond round-off", "[physics][bed]") {
-  // Re-sorting permutes storage and carries the tangential history by id; only the summation order of
-  // the contact forces changes. A lost or mis-signed history would change the friction forces at once.
+  // Re-sorting permutes storage and carries the tangential history by id, and cuts the pair regions
+  // anew; only the summation order of the contact forces changes. Its round-off grows to 1.6e-9 of the
+  // radius in these 1000 steps; a mis-signed history (every shear negated at each re-sort) moved the
+  // balls by 5.7e-3 of the radius (both measured 2026-12-22).
   omp_set_num_threads(1);
   std::size_t moved_slots = 0;
   auto trajectory = [&](int resort_every_steps) {
@@ -137,7 +139,7 @@ TEST_CASE("re-sorting the particles does not change the bed trajectory beyond ro
   for (std::size_t k = 0; k < sorted.size(); ++k)
     worst = std::max(worst, (sorted[k] - unsorted[k]).norm() / kRadius);
   INFO(std::setprecision(8) << "worst position difference " << worst << " of the radius");
-  CHECK(worst < 1e-9);
+  CHECK(worst < 1e-8);
 }
 
 TEST_CASE("the step books every pair force and torque as a brute-force sum over all pairs does",

@@ -1,4 +1,4 @@
-"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-2) for the regression tests.
+"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-3) for the regression tests.
 
 read(path) gives a dict of named fields (numpy arrays or numbers) in file order, and under "_offsets" the
 byte range (start, length) of each array field, for tests that alter a checkpoint. The layout mirrors
@@ -9,7 +9,7 @@ import struct
 
 import numpy as np
 
-MAGIC = b"PRESSDEM-CKPT-2\0"
+MAGIC = b"PRESSDEM-CKPT-3\0"
 WALL_SLOTS = 6          # core/particle_store.hpp kWallSlots
 LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
 SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState
@@ -108,6 +108,8 @@ def read(path):
     c["gravity_potential0"] = r.f64()
     c["step"] = r.u64()
     c["time"] = r.f64()
+    c["region_start"] = r.array("<u4")
+    offsets["region_start"] = r.last
     c["servos"] = r.array("<f8", SERVO_DOUBLES)
     c["has_measurements"] = r.u8()
     acc = {"steps": r.u64(), "step_begin": r.u64(), "time_begin": r.f64(), "slip_begin": r.f64()}

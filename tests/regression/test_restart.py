@@ -51,6 +51,13 @@ def nudge_fastest(v):
     return v
 
 
+def shift_regions(borders):
+    """Moves every inner border of the pair regions 8 particles on (the summation order changes)."""
+    import numpy as np
+    borders[1:-1] = np.minimum(borders[1:-1] + 8, borders[-1])
+    return borders
+
+
 def body(t):
     scene = t.config(t.args.scene)
     text = open(scene).read()
@@ -109,7 +116,8 @@ def body(t):
     # label: (field altered, how, a field that must then differ at the end ("" = any))
     controls = {"ball-ball shear history zeroed": ("pair_history", zero_shear, "position"),
                 "wall shear history zeroed": ("wall_history", zero_shear, "position"),
-                "one velocity component 1e-9 relative off": ("velocity", nudge_fastest, "")}
+                "one velocity component 1e-9 relative off": ("velocity", nudge_fastest, ""),
+                "the pair regions' inner borders moved by 8 particles": ("region_start", shift_regions, "")}
     for k, label in enumerate(controls):
         copy_run_folder(B, t.path(f"D{k}"))
     rc, out, err = t.run("run", scene, "--quiet", "--restart", os.path.join(C, "checkpoint.bin"), "--output", C)
@@ -151,6 +159,22 @@ def body(t):
     t.check(rc == 1 and "different scene text" in err,
             f"a restart of another scene from this checkpoint fails with status 1 naming the scene text "
             f"(got {rc}: {err.strip()[-160:]})")
+
+    # A checkpoint of the previous format, or one whose pair regions do not cover its particles, is refused.
+    old = t.path("old_format.bin")
+    data = bytearray(open(ck_n, "rb").read())
+    data[:16] = b"PRESSDEM-CKPT-2\0"
+    open(old, "wb").write(bytes(data))
+    rc, out, err = t.run("run", scene, "--quiet", "--restart", old, "--output", t.path("F"))
+    t.check(rc == 1 and "checkpoint of another format (PRESSDEM-CKPT-2; this build reads PRESSDEM-CKPT-3)" in err,
+            f"a restart from a checkpoint of the previous format fails with status 1 naming both formats "
+            f"(got {rc}: {err.strip()[-200:]})")
+    bad = t.path("bad_regions.bin")
+    pressdem_checkpoint.altered(ck_n, bad, "region_start", lambda b: b[::-1].copy())
+    rc, out, err = t.run("run", scene, "--quiet", "--restart", bad, "--output", t.path("G"))
+    t.check(rc == 1 and "checkpoint's pair regions are not 16 ascending ranges over its" in err,
+            f"a restart from a checkpoint with descending pair region borders fails with status 1 saying so "
+            f"(got {rc}: {err.strip()[-200:]})")
 
 
 if __name__ == "__main__":

@@ -64,6 +64,11 @@ pressdem_add_test(unit_affine_queue
   LIBS pressdem_core OpenMP::OpenMP_CXX)
 set_tests_properties(unit_affine_queue PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
+pressdem_add_test(unit_balanced_split
+  SOURCES test_balanced_split.cpp
+  LABELS unit
+  LIBS pressdem_core)
+
 pressdem_add_test(unit_round_flags
   SOURCES test_round_flags.cpp
   LABELS unit
