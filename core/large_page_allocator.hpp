@@ -13,6 +13,7 @@
 /// array's own bytes. Smaller allocations are only cache-line aligned.
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
@@ -65,5 +66,35 @@ struct LargePageAllocator {
 /// A per-ball or per-list-entry array of the engine (see LargePageAllocator).
 template <class T>
 using LargeArray = std::vector<T, LargePageAllocator<T>>;
+
+/// Bytes of a small page: the unit in which the kernel backs memory at its first write.
+inline constexpr std::size_t kSmallPageBytes = 4096;
+
+/// Makes sure that v has room for `count` elements. Where it has not, it makes room for 1/8 more, or
+/// for twice its old room where that is more (an array that grows a little from one list build to
+/// the next then stays in its allocation, and one that keeps growing is not moved often), and
+/// writes a byte into every page of the room; v's size and elements are unchanged. v then grows up
+/// to that room without allocating or faulting a page in. A first write to a page costs about 10 us
+/// on this virtual machine: the bed's first list rebuild in the step loop faulted 622 pages in and
+/// took 10.2 ms against 4.9 ms for the later ones (docs/performance.md, "2026-12-23"). Resizing
+/// would not touch the room: Eigen's vectors leave their coefficients unwritten.
+template <class Vector>
+void reserve_touched(Vector& v, std::size_t count) {
+  if (v.capacity() >= count) return;
+  count = std::max({count + count / 8, 2 * v.capacity(), kSmallPageBytes / sizeof(typename Vector::value_type)});
+  v.reserve(count);
+  using T = typename Vector::value_type;
+  volatile unsigned char* room = reinterpret_cast<unsigned char*>(v.data());
+  const std::size_t begin = v.size() * sizeof(T), end = count * sizeof(T);
+  for (std::size_t b = begin; b < end; b += kSmallPageBytes) room[b] = 0;
+  room[end - 1] = 0;  // the last page, when the room does not start at a page's start
+}
+
+/// reserve_touched(v, count), then v.resize(count).
+template <class Vector>
+void resize_touched(Vector& v, std::size_t count) {
+  reserve_touched(v, count);
+  v.resize(count);
+}
 
 }  // namespace pressdem

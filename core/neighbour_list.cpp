@@ -105,10 +105,10 @@ void NeighbourList::build(const ParticleStore& particles) {
 #pragma omp single
     {
       for (std::size_t i = 0; i < n; ++i) row_offset[i + 1] += row_offset[i];
-      partner.resize(row_offset[n]);
-      row.resize(row_offset[n]);
-      shear.resize(row_offset[n]);
-      touching.resize(row_offset[n]);
+      resize_touched(partner, row_offset[n]);
+      resize_touched(row, row_offset[n]);
+      resize_touched(shear, row_offset[n]);
+      resize_touched(touching, row_offset[n]);
     }
     const std::ptrdiff_t first = row_offset[begin], last = row_offset[end];
     std::copy(mine.begin(), mine.end(), partner.begin() + first);
@@ -119,7 +119,7 @@ void NeighbourList::build(const ParticleStore& particles) {
     thread_partners_[t] = std::move(mine);  // its capacity serves the next build
   }
 
-  reverse_slot.resize(partner.size());
+  resize_touched(reverse_slot, partner.size());
   counting_sort(partner.size(), n, reverse_offset, [&](std::size_t e) { return partner[e]; },
                 [&](std::size_t e, std::uint32_t slot) { reverse_slot[e] = slot; });
 
@@ -131,6 +131,11 @@ void NeighbourList::build(const ParticleStore& particles) {
     reference_position[i] = particles.position[i];
     previous_id_[i] = particles.id[i];
   }
+  // The next build gathers up to this list's entries and groups them by id (carry_history): their
+  // room is made now, so that the first build makes it before the step loop.
+  for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, partner.size());
+  for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, partner.size());
+  reserve_touched(carried_start_, n + 2);
   ++rebuilds_;
 }
 

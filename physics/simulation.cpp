@@ -415,7 +415,7 @@ void Simulation::index_cross_region_records() {
   }
   // A partner's reverse list runs in increasing row order, so the rows of earlier regions come
   // first: the k-th slot of j's reverse list is j's k-th record.
-  entry_record_.resize(nl.pair_count());
+  resize_touched(entry_record_, nl.pair_count());
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < kPairRegions; ++r) {
     const std::size_t region_end = region_start_[r + 1];
@@ -425,10 +425,10 @@ void Simulation::index_cross_region_records() {
         entry_record_[e] = j >= region_end ? offset[j] + (nl.reverse_slot[e] - nl.reverse_offset[j]) : kNoRecord;
       }
   }
-  pair_terms_.resize(offset[n]);
+  resize_touched(pair_terms_, offset[n]);
   if (config_.particle_contact.viscous_ratio > 0.0) {
-    pair_dashpot_force_.resize(offset[n]);
-    pair_dashpot_torque_.resize(offset[n]);
+    resize_touched(pair_dashpot_force_, offset[n]);
+    resize_touched(pair_dashpot_torque_, offset[n]);
   }
 }
 

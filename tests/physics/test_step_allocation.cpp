@@ -3,6 +3,8 @@
 /// this executable is counted; a gas of balls bouncing in a box with a small skin rebuilds its list
 /// every few steps and is re-sorted every 100. Before the list build kept its scratch buffers and
 /// the re-sort permuted in place, the 1000 counted steps allocated 1857 times (without re-sorts).
+#include <sys/resource.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -59,6 +61,35 @@ Simulation gas() {
   return Simulation(config, p, box_walls(box, box, box));
 }
 
+/// 10 x 10 x 10 reference balls touching on a cubic lattice in a box that holds them exactly,
+/// random speeds up to 0.05 m/s, no gravity, friction 0.3 (the pairs slip and keep a shear
+/// history); skin 0.2 mm, so the list is rebuilt every few tens of steps; re-sorted every 100. The
+/// list keeps its length within a few per cent (the lattice's next neighbours, at 2.8 radii, stay
+/// out of reach).
+Simulation dense_pack() {
+  SimulationConfig config = base_config(0.3);
+  config.dt = 2e-5;
+  config.skin = 0.0002;
+  config.resort_every_steps = 100;
+  const int n = 10;
+  const double spacing = 2 * kRadius, box = spacing * n;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-0.029, 0.029);
+  ParticleStore p;
+  for (int iz = 0; iz < n; ++iz)
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix)
+        p.add(spacing * Vec3(ix + 0.5, iy + 0.5, iz + 0.5), Vec3(u(rng), u(rng), u(rng)), kRadius, kDensity);
+  return Simulation(config, p, box_walls(box, box, box));
+}
+
+/// Pages this process faulted in so far (minor and major faults).
+long page_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt + usage.ru_majflt;
+}
+
 }  // namespace
 
 TEST_CASE("the step loop allocates nothing once warm, list rebuilds and re-sorts included", "[physics][speed]") {
@@ -74,4 +105,26 @@ TEST_CASE("the step loop allocates nothing once warm, list rebuilds and re-sorts
   INFO("list rebuilds in the counted steps: " << sim.neighbours().rebuild_count() - rebuilds);
   CHECK(sim.neighbours().rebuild_count() - rebuilds >= 20);
   CHECK(allocations == 0);
+}
+
+TEST_CASE("a dense pack's step loop allocates nothing and faults no page in from its first step on", "[physics][speed]") {
+  // The first list build makes room, its pages touched, for a list 1/8 longer and for the next
+  // builds' scratch (reserve_touched): before, the first rebuild in the step loop allocated its
+  // scratch and faulted 622 pages in (the bed of bench/bed_throughput).
+  omp_set_num_threads(2);
+  Simulation sim = dense_pack();
+  sim.initialise();
+  sim.run(1);  // the first step's OpenMP teams and thread stacks
+  const std::size_t rebuilds = sim.neighbours().rebuild_count(), entries = sim.neighbours().pair_count();
+  allocations = 0;
+  const long faults = page_faults();
+  counting = true;
+  sim.run(600);
+  counting = false;
+  const long faulted = page_faults() - faults;
+  INFO("list rebuilds in the counted steps: " << sim.neighbours().rebuild_count() - rebuilds << ", entries "
+                                              << entries << " -> " << sim.neighbours().pair_count());
+  CHECK(sim.neighbours().rebuild_count() - rebuilds >= 5);
+  CHECK(allocations == 0);
+  CHECK(faulted == 0);
 }
