@@ -70,7 +70,7 @@ using LargeArray = std::vector<T, LargePageAllocator<T>>;
 /// Bytes of a small page: the unit in which the kernel backs memory at its first write.
 inline constexpr std::size_t kSmallPageBytes = 4096;
 
-/// Makes sure that v has room for `count` elements. Where it has not, it makes room for 1/8 more, or
+/// Makes sure that v has room for `count` elements. Where it has not, it makes room for 1/16 more, or
 /// for twice its old room where that is more (an array that grows a little from one list build to
 /// the next then stays in its allocation, and one that keeps growing is not moved often), and
 /// writes a byte into every page of the room; v's size and elements are unchanged. v then grows up
@@ -81,7 +81,7 @@ inline constexpr std::size_t kSmallPageBytes = 4096;
 template <class Vector>
 void reserve_touched(Vector& v, std::size_t count) {
   if (v.capacity() >= count) return;
-  count = std::max({count + count / 8, 2 * v.capacity(), kSmallPageBytes / sizeof(typename Vector::value_type)});
+  count = std::max({count + count / 16, 2 * v.capacity(), kSmallPageBytes / sizeof(typename Vector::value_type)});
   v.reserve(count);
   using T = typename Vector::value_type;
   volatile unsigned char* room = reinterpret_cast<unsigned char*>(v.data());

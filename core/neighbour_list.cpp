@@ -131,12 +131,27 @@ void NeighbourList::build(const ParticleStore& particles) {
     reference_position[i] = particles.position[i];
     previous_id_[i] = particles.id[i];
   }
-  // The next build gathers up to this list's entries and groups them by id (carry_history): their
-  // room is made now, so that the first build makes it before the step loop.
-  for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, partner.size());
-  for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, partner.size());
+  // The next build gathers the pairs with a shear history and groups them by id (carry_history):
+  // about as many as touch now at the first build, which makes their room before the step loop,
+  // and about as many as this build gathered at the later ones.
+  const std::size_t histories = rebuilds_ == 0 ? overlapping_entries(particles) : old_shear_.size();
+  for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, histories);
+  for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, histories);
   reserve_touched(carried_start_, n + 2);
   ++rebuilds_;
+}
+
+std::size_t NeighbourList::overlapping_entries(const ParticleStore& particles) const {
+  const std::size_t n = particles.size();
+  std::size_t count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = row_offset[i]; e < row_offset[i + 1]; ++e) {
+      const std::uint32_t j = partner[e];
+      const double reach = particles.radius[i] + particles.radius[j];
+      count += (particles.position[i] - particles.position[j]).squaredNorm() < reach * reach;
+    }
+  return count;
 }
 
 void NeighbourList::carry_history(const ParticleStore& particles) {

@@ -69,6 +69,8 @@ class NeighbourList {
  private:
   /// Gives the new entries the shear of the same pairs (by ids) in old_row_id_ / old_partner_id_ / old_shear_.
   void carry_history(const ParticleStore& particles);
+  /// Entries whose balls overlap (their centres closer than the sum of the radii).
+  std::size_t overlapping_entries(const ParticleStore& particles) const;
   double skin_;
   std::size_t rebuilds_ = 0;
   CellGrid grid_;
