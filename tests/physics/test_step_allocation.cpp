@@ -41,48 +41,34 @@ using namespace pressdem::test;
 
 namespace {
 
-/// 8 x 8 x 8 reference balls at 1.3 diameters, random speeds up to 0.5 m/s, in a 72.8 mm box of six
-/// planes, no gravity, no damping (a steady state: the list's sizes stop growing); skin 0.2 mm,
-/// so the list is rebuilt every few steps; re-sorted by cell every 100 steps.
-Simulation gas() {
+/// n x n x n reference balls on a cubic lattice of `spacing` diameters in a box of six planes that
+/// holds the lattice exactly, each velocity component uniform in +-`speed` m/s (seed `seed`); no
+/// gravity, no damping, friction 0.3; skin 0.2 mm, so the list is rebuilt every few steps or tens of
+/// steps; re-sorted by cell every 100 steps.
+Simulation lattice_in_box(int n, double spacing, double speed, unsigned seed) {
   SimulationConfig config = base_config(0.3);
   config.dt = 2e-5;
   config.skin = 0.0002;
   config.resort_every_steps = 100;
-  const int n = 8;
-  const double spacing = 1.3 * 2 * kRadius, box = spacing * n;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-0.29, 0.29);
+  const double pitch = spacing * 2 * kRadius, box = pitch * n;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-speed, speed);
   ParticleStore p;
   for (int iz = 0; iz < n; ++iz)
     for (int iy = 0; iy < n; ++iy)
       for (int ix = 0; ix < n; ++ix)
-        p.add(spacing * Vec3(ix + 0.5, iy + 0.5, iz + 0.5), Vec3(u(rng), u(rng), u(rng)), kRadius, kDensity);
+        p.add(pitch * Vec3(ix + 0.5, iy + 0.5, iz + 0.5), Vec3(u(rng), u(rng), u(rng)), kRadius, kDensity);
   return Simulation(config, p, box_walls(box, box, box));
 }
 
-/// 10 x 10 x 10 reference balls overlapping by 0.1 % of the diameter on a cubic lattice in a box
-/// that holds them exactly,
-/// random speeds up to 0.05 m/s, no gravity, friction 0.3 (the pairs slip and keep a shear
-/// history); skin 0.2 mm, so the list is rebuilt every few tens of steps; re-sorted every 100. The
-/// list keeps its length within a few per cent (the lattice's next neighbours, at 2.8 radii, stay
-/// out of reach).
-Simulation dense_pack() {
-  SimulationConfig config = base_config(0.3);
-  config.dt = 2e-5;
-  config.skin = 0.0002;
-  config.resort_every_steps = 100;
-  const int n = 10;
-  const double spacing = 0.999 * 2 * kRadius, box = spacing * n;
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.029, 0.029);
-  ParticleStore p;
-  for (int iz = 0; iz < n; ++iz)
-    for (int iy = 0; iy < n; ++iy)
-      for (int ix = 0; ix < n; ++ix)
-        p.add(spacing * Vec3(ix + 0.5, iy + 0.5, iz + 0.5), Vec3(u(rng), u(rng), u(rng)), kRadius, kDensity);
-  return Simulation(config, p, box_walls(box, box, box));
-}
+/// 8 x 8 x 8 balls at 1.3 diameters, speeds up to 0.5 m/s, in a 72.8 mm box (a steady state: the
+/// list's sizes stop growing).
+Simulation gas() { return lattice_in_box(8, 1.3, 0.29, 3); }
+
+/// 10 x 10 x 10 balls overlapping by 0.1 % of the diameter, speeds up to 0.05 m/s: the pairs slip
+/// and keep a shear history, and the list keeps its length within a few per cent (the lattice's next
+/// neighbours, at 2.8 radii, stay out of reach).
+Simulation dense_pack() { return lattice_in_box(10, 0.999, 0.029, 5); }
 
 /// Pages this process faulted in so far (minor and major faults).
 long page_faults() {
