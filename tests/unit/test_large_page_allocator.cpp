@@ -1,5 +1,8 @@
 /// The per-ball arrays' allocator (core/large_page_allocator.hpp): alignment, the huge-page advice
-/// the kernel records for the range, and a vector's contents across growth.
+/// the kernel records for the range, a vector's contents across growth, and the room that
+/// reserve_touched makes and writes into.
+#include <sys/resource.h>
+
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -40,6 +43,20 @@ bool huge_pages_on_request() {
   return modes.find("[always]") != std::string::npos || modes.find("[madvise]") != std::string::npos;
 }
 
+/// Pages this process faulted in so far (minor and major faults).
+long page_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt + usage.ru_majflt;
+}
+
+/// Page faults while v grows by push_back to n elements.
+long faults_filling(LargeArray<std::uint32_t>& v, std::size_t n) {
+  const long before = page_faults();
+  for (std::size_t i = v.size(); i < n; ++i) v.push_back(static_cast<std::uint32_t>(i));
+  return page_faults() - before;
+}
+
 }  // namespace
 
 TEST_CASE("large arrays start on a large page, small ones on a cache line", "[unit][memory]") {
@@ -74,4 +91,41 @@ TEST_CASE("a large array keeps its values while it grows past the threshold", "[
   for (std::size_t i = 0; i < n; ++i) same = same && v[i] == 3 * i + 1;
   CHECK(same);
   CHECK(reinterpret_cast<std::uintptr_t>(v.data()) % kLargePageBytes == 0);
+}
+
+TEST_CASE("reserve_touched makes room for 1/16 more, twice the old room or a page, and keeps the elements", "[unit][memory]") {
+  LargeArray<std::uint32_t> v;
+  for (std::uint32_t i = 0; i < 1000; ++i) v.push_back(7 * i);
+  reserve_touched(v, 5000);
+  CHECK(v.capacity() == 5000 + 5000 / 16);
+  REQUIRE(v.size() == 1000);
+  bool same = true;
+  for (std::uint32_t i = 0; i < 1000; ++i) same = same && v[i] == 7 * i;
+  CHECK(same);
+  const auto* data = v.data();
+  reserve_touched(v, v.capacity());  // room enough: nothing moves
+  CHECK(v.data() == data);
+  CHECK(v.capacity() == 5312);
+  reserve_touched(v, 5313);  // 1/16 more would be 5645: twice the old room is more
+  CHECK(v.capacity() == 2 * 5312);
+  LargeArray<std::uint32_t> small;
+  reserve_touched(small, 1);
+  CHECK(small.capacity() == kSmallPageBytes / sizeof(std::uint32_t));
+  LargeArray<std::uint32_t> none;
+  reserve_touched(none, 0);
+  CHECK(none.capacity() == 0);
+}
+
+TEST_CASE("an array grows into reserve_touched's room without faulting a page in", "[unit][memory]") {
+  // 48 MiB, above glibc's largest mmap threshold, so each array gets fresh pages from the kernel.
+  const std::size_t n = (std::size_t{48} << 20) / sizeof(std::uint32_t);
+  LargeArray<std::uint32_t> plain;
+  plain.reserve(n);
+  const long plain_faults = faults_filling(plain, n);
+  LargeArray<std::uint32_t> touched;
+  reserve_touched(touched, n);
+  const long touched_faults = faults_filling(touched, n);
+  INFO("faults filling 48 MiB: reserve " << plain_faults << ", reserve_touched " << touched_faults);
+  CHECK(plain_faults >= 12);  // one per 2 MiB huge page at the least (12 288 on small pages)
+  CHECK(touched_faults <= 3);
 }
