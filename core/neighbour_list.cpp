@@ -131,13 +131,15 @@ void NeighbourList::build(const ParticleStore& particles) {
     reference_position[i] = particles.position[i];
     previous_id_[i] = particles.id[i];
   }
-  // The next build gathers the pairs with a shear history and groups them by id (carry_history):
-  // about as many as touch now at the first build, which makes their room before the step loop,
-  // and about as many as this build gathered at the later ones.
-  const std::size_t histories = rebuilds_ == 0 ? overlapping_entries(particles) : old_shear_.size();
-  for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, histories);
-  for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, histories);
-  reserve_touched(carried_start_, n + 2);
+  // The next build gathers the pairs with a shear history and groups them by id (carry_history).
+  // The first build, before the step loop, makes their room for about as many as touch now; later
+  // builds keep the room the gather and the grouping have grown to.
+  if (rebuilds_ == 0) {
+    const std::size_t histories = overlapping_entries(particles);
+    for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, histories);
+    for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, histories);
+    reserve_touched(carried_start_, n + 2);
+  }
   ++rebuilds_;
 }
 

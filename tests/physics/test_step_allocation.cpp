@@ -94,7 +94,7 @@ TEST_CASE("the step loop allocates nothing once warm, list rebuilds and re-sorts
   CHECK(allocations == 0);
 }
 
-TEST_CASE("a dense pack's step loop allocates nothing and faults no page in from its first step on", "[physics][speed]") {
+TEST_CASE("a dense pack's step loop allocates nothing and faults no page of its own in after its first step", "[physics][speed]") {
   // The first list build makes room, its pages touched, for a list 1/16 longer and for the next
   // build's scratch, sized by the pairs that overlap (reserve_touched): before, the first rebuild in
   // the step loop allocated its scratch and faulted 622 pages in (the bed of bench/bed_throughput).
