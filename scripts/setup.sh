@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make git pkg-config libeigen3-dev libgomp1 libhdf5-dev libyaml-cpp-dev catch2
-          libbenchmark-dev python3 python3-matplotlib python3-h5py hdf5-tools openmpi-bin)
+          libbenchmark-dev libpugixml-dev python3 python3-matplotlib python3-h5py hdf5-tools openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

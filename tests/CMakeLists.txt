@@ -1,4 +1,5 @@
 find_package(Catch2 2 REQUIRED)
+find_package(pugixml REQUIRED)
 add_library(pressdem_catch_main STATIC catch_main.cpp)
 target_link_libraries(pressdem_catch_main PUBLIC Catch2::Catch2)
 

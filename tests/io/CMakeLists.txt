@@ -2,7 +2,7 @@
 set(PRESSDEM_IO_TEST_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 
 pressdem_add_test(io_results_file SOURCES results_file_test.cpp LABELS io LIBS pressdem_io)
-pressdem_add_test(io_xdmf SOURCES xdmf_test.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_xdmf SOURCES xdmf_test.cpp LABELS io LIBS pressdem_io pugixml::pugixml)
 pressdem_add_test(io_sample_run SOURCES sample_run.cpp LABELS io LIBS pressdem_io)
 set_tests_properties(io_results_file io_xdmf io_sample_run PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
 set_tests_properties(io_sample_run PROPERTIES FIXTURES_SETUP io_sample_run)
