@@ -8,9 +8,11 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <omp.h>
 
+#include "io/child_process.hpp"
 #include "io/run_driver.hpp"
 #include "io/scene.hpp"
 #include "io/sweep.hpp"
@@ -97,9 +99,13 @@ int main(int argc, char** argv) {
   try {
     if (command == "plot") {
       const bool sweep = std::filesystem::exists(path + "/summary.csv");
-      const std::string cmd = "/usr/bin/python3 '" + std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py' " +
-                              (sweep ? "--sweep " : "") + "'" + path + "'";
-      return std::system(cmd.c_str()) == 0 ? 0 : 1;
+      std::vector<std::string> args = {"/usr/bin/python3", std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py"};
+      if (sweep) args.push_back("--sweep");
+      args.insert(args.end(), {"--", path});  // no shell; "--": the folder is never read as an option
+      std::string error;
+      const int status = pressdem::run_program(args, "", &error);
+      if (status < 0) std::fprintf(stderr, "pressdem: plot: %s\n", error.c_str());
+      return status == 0 ? 0 : 1;
     }
     if (command == "sweep") return pressdem::run_sweep(path, {self_executable(argv[0]), true});
     if (command != "run" && command != "check") {

@@ -1,5 +1,6 @@
 add_library(pressdem_io STATIC
   checkpoint.cpp
+  child_process.cpp
   progress.cpp
   run_driver.cpp
   run_summary.cpp

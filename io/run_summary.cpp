@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
+
+#include "io/child_process.hpp"
 
 #ifndef PRESSDEM_SOURCE_DIR
 #define PRESSDEM_SOURCE_DIR "."
@@ -157,10 +158,14 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
 }
 
 void draw_plots(const std::string& folder) {
-  const std::string cmd = "/usr/bin/python3 '" + std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py' '" + folder +
-                          "' > '" + folder + "/plots.log' 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "pressdem: warning: plotting failed, see %s/plots.log\n", folder.c_str());
+  // No shell: the folder (from the scene's name or output.directory) is one argument, after "--" so
+  // that the script's option parser never reads it as an option.
+  const std::string log = folder + "/plots.log";
+  std::string error;
+  const int status = run_program(
+      {"/usr/bin/python3", std::string(PRESSDEM_SOURCE_DIR) + "/scripts/plot_results.py", "--", folder}, log, &error);
+  if (status < 0) std::fprintf(stderr, "pressdem: warning: plotting failed: %s\n", error.c_str());
+  else if (status != 0) std::fprintf(stderr, "pressdem: warning: plotting failed, see %s\n", log.c_str());
 }
 
 }  // namespace pressdem

@@ -79,3 +79,7 @@ set_tests_properties(regression_bench_alternate PROPERTIES LABELS regression TIM
 add_test(NAME regression_bench_alternate_bad_rounds COMMAND ${alternate} 0 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} bed_throughput)
 set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS regression
   PASS_REGULAR_EXPRESSION "alternate.sh: ROUNDS must be a positive whole number, got '0'")
+
+# No scene text reaches a shell: shell syntax in the name, output.directory and --output runs nothing
+# when the plots are drawn (after the run and by `pressdem plot`).
+pressdem_regression_test(regression_no_shell test_no_shell.py)
