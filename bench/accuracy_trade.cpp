@@ -36,7 +36,7 @@ struct Case {
   std::size_t particles = 0;
 };
 
-std::string scene_text(const std::string& base, const Case& c, double duration, const std::string& out) {
+std::string scene_text(const std::string& base, const Case& c, double duration) {
   YAML::Node root = YAML::Load(base);
   root["time"]["dt_fraction"] = c.dt_fraction;
   root["time"].remove("dt");
@@ -50,7 +50,6 @@ std::string scene_text(const std::string& base, const Case& c, double duration, 
   m["summary_from"] = duration / 2;
   m["summary_to"] = duration;
   YAML::Node o = root["output"];
-  o["directory"] = out;
   o["plots"] = false;
   o["snapshot_every"] = 0;
   o["checkpoint_every"] = 0;
@@ -115,7 +114,7 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     Case& c = cases[i];
     const std::string folder = out + "/case_" + std::to_string(i);
-    const Scene scene = parse_scene(scene_text(buf.str(), c, duration, folder), scene_path + " (" + c.label + ")");
+    const Scene scene = parse_scene(scene_text(buf.str(), c, duration), scene_path + " (" + c.label + ")");
     c.particles = scene.particles.size();
     std::printf("[%zu/%zu] %s: %zu balls, dt %.3g s ...\n", i + 1, cases.size(), c.label.c_str(), c.particles,
                 scene.config.dt);

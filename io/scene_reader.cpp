@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -9,6 +11,8 @@
 namespace pressdem {
 
 namespace {
+
+constexpr std::size_t kMaxNameBytes = 128;
 
 void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
   mat.density = m.number("density", std::nullopt, Range::positive());
@@ -39,6 +43,49 @@ void read_damping(YamlMap m, SimulationConfig& c) {
   m.finish();
 }
 
+/// A value for a message: in single quotes, bytes below 0x20 and 0x7f written as \xNN.
+std::string quoted(const std::string& v) {
+  std::string out = "'";
+  for (const char ch : v) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "'";
+}
+
+bool has_control_character(const std::string& v) {
+  return std::any_of(v.begin(), v.end(), [](char ch) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    return c < 0x20 || c == 0x7f;
+  });
+}
+
+/// The name is one folder name (results/<name>, sweep case names), never a path.
+void check_name(const YamlMap& top, const std::string& name, bool from_file_name) {
+  const bool ok = !name.empty() && name.size() <= kMaxNameBytes && name.find_first_of("/\\") == std::string::npos &&
+                  name.front() != '.' && !has_control_character(name);
+  if (!ok)
+    top.fail("name", quoted(name) + (from_file_name ? " (the scene file's name without .yaml)" : ""),
+             "a name, not a path: 1 to " + std::to_string(kMaxNameBytes) +
+                 " bytes, no '/', '\\' or control character, not starting with '.'");
+}
+
+/// A scene writes below the working folder only; `run --output FOLDER` (the user's choice) may be anything.
+void check_output_directory(const YamlMap& out, const std::string& directory) {
+  bool ok = !directory.empty() && directory.front() != '/' && !has_control_character(directory);
+  for (const std::filesystem::path& part : std::filesystem::path(directory)) ok = ok && part != "..";
+  if (!ok)
+    out.fail("directory", quoted(directory),
+             "a relative folder below the working folder: not empty, not starting with '/', no '..' component, "
+             "no control character (run --output FOLDER may name any folder)");
+}
+
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& file) {
@@ -61,6 +108,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   scene.text = text;
   YamlMap top(root, "", file);
   scene.name = top.text("name", std::filesystem::path(file).stem().string());
+  check_name(top, scene.name, !top.has("name"));
   Material mat;
   if (!top.has("material")) top.fail("material", "nothing (the key is required)", "a map with density and stiffness");
   read_material(top.map("material"), scene.config, mat);
@@ -121,6 +169,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 
   YamlMap out = top.map("output");
   scene.output.directory = out.text("directory", "results/" + scene.name);
+  check_output_directory(out, scene.output.directory);
   scene.output.record_every = static_cast<std::uint64_t>(out.integer("record_every", 100, Range::non_negative()));
   scene.output.snapshot_every = static_cast<std::uint64_t>(out.integer("snapshot_every", 0, Range::non_negative()));
   scene.output.checkpoint_every = static_cast<std::uint64_t>(out.integer("checkpoint_every", 0, Range::non_negative()));

@@ -142,3 +142,80 @@ TEST_CASE("pressdem run on a bad scene exits 2 and writes no results", "[unit][s
   }
   fs::remove_all(work);
 }
+
+namespace {
+
+const std::string kNameRule =
+    "expected a name, not a path: 1 to 128 bytes, no '/', '\\' or control character, not starting with '.'";
+const std::string kDirectoryRule =
+    "expected a relative folder below the working folder: not empty, not starting with '/', no '..' component, "
+    "no control character (run --output FOLDER may name any folder)";
+
+/// kGoodScene with an output block whose directory line (line 21) is `value` as written in YAML.
+std::string with_directory(const std::string& value) { return kGoodScene + "output:\n  directory: " + value + "\n"; }
+
+}  // namespace
+
+TEST_CASE("a scene name that is a path or not a plain name is refused", "[unit][scene]") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name: ../x", "'../x'"},
+      {"name: ../../etc", "'../../etc'"},
+      {"name: /tmp", "'/tmp'"},
+      {"name: a/b", "'a/b'"},
+      {"name: 'a\\b'", "'a\\b'"},
+      {"name: '..'", "'..'"},
+      {"name: '.'", "'.'"},
+      {"name: .hidden", "'.hidden'"},
+      {"name: ''", "''"},
+      {"name: \"a\\tb\"", "'a\\x09b'"},
+      {"name: \"a\\x7fb\"", "'a\\x7fb'"},
+      {"name: " + std::string(129, 'x'), "'" + std::string(129, 'x') + "'"},
+  };
+  for (const auto& [line, found] : cases) {
+    INFO(line);
+    CHECK(error_of(with_line(1, line)) == "bad.yaml:1: name: found " + found + ", " + kNameRule);
+  }
+  // The default name (the file name without .yaml) follows the same rule.
+  std::string message;
+  try {
+    parse_scene(with_line(1, ""), "configs/.hidden.yaml");
+  } catch (const SceneError& e) {
+    message = e.what();
+  }
+  CHECK(message == "configs/.hidden.yaml:1: name: found '.hidden' (the scene file's name without .yaml), " + kNameRule);
+}
+
+TEST_CASE("plain names are accepted whatever characters they hold", "[unit][scene]") {
+  for (const std::string& name : {std::string(128, 'x'), std::string("rapsöl-üß \"q\" 'a' $(x) `y`; z, w"),
+                                  std::string("a..b"), std::string("x.")}) {
+    INFO(name);
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << name;
+    const Scene s = parse_scene(with_line(1, "name: " + std::string(e.c_str())), "good.yaml");
+    CHECK(s.name == name);
+    CHECK(s.output.directory == "results/" + name);
+  }
+}
+
+TEST_CASE("an output.directory outside the working folder is refused", "[unit][scene]") {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"/tmp/x", "'/tmp/x'"},
+      {"/", "'/'"},
+      {"..", "'..'"},
+      {"../x", "'../x'"},
+      {"results/../../x", "'results/../../x'"},
+      {"results/..", "'results/..'"},
+      {"''", "''"},
+      {"\"results/a\\nb\"", "'results/a\\x0ab'"},
+  };
+  for (const auto& [value, found] : cases) {
+    INFO(value);
+    CHECK(error_of(with_directory(value)) == "bad.yaml:21: output.directory: found " + found + ", " + kDirectoryRule);
+  }
+  for (const char* ok : {"results/x", "./results/x", "out", "a/..b/c", "results/q'$(touch x)';y"}) {
+    INFO(ok);
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << ok;
+    CHECK(parse_scene(with_directory(e.c_str()), "good.yaml").output.directory == std::string(ok));
+  }
+}
