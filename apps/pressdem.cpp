@@ -1,12 +1,18 @@
 /// pressdem command line: run, check, sweep and plot a scene. Thin: parsing arguments only.
 #include <unistd.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,29 +79,119 @@ std::string self_executable(const char* argv0) {
   return argv0;
 }
 
+/// A command line that is not one of usage()'s forms; what() is the message.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  const char* name;
+  const char* value;     ///< what its value is (usage form), nullptr for a flag
+  const char* expected;  ///< what its value must be (messages)
+};
+
+const std::map<std::string, std::vector<OptionSpec>>& command_options() {
+  static const std::map<std::string, std::vector<OptionSpec>> options = {
+      {"run",
+       {{"--quiet", nullptr, ""},
+        {"--restart", "CHECKPOINT", "a checkpoint file"},
+        {"--case", "K", "a case index (a whole number >= 0)"},
+        {"--output", "FOLDER", "a results folder"}}},
+      {"check", {{"--case", "K", "a case index (a whole number >= 0)"}}},
+      {"sweep", {}},
+      {"plot", {}}};
+  return options;
+}
+
+std::string list_options(const std::vector<OptionSpec>& specs) {
+  if (specs.empty()) return "no options";
+  std::string out;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    out += k == 0 ? "" : k + 1 == specs.size() ? " or " : ", ";
+    out += std::string(specs[k].name) + (specs[k].value ? std::string(" ") + specs[k].value : "");
+  }
+  return out;
+}
+
+/// COMMAND PATH [OPTION [VALUE]]...: each option of the command at most once, each value present.
+struct CommandLine {
+  std::string command, path;
+  std::map<std::string, std::string> options;  ///< option name -> value ("" for a flag)
+};
+
+CommandLine parse_command_line(int argc, char** argv) {
+  if (argc < 2) throw UsageError("missing the command, expected run, check, sweep or plot");
+  CommandLine line;
+  line.command = argv[1];
+  const auto known = command_options().find(line.command);
+  if (known == command_options().end())
+    throw UsageError("unknown command '" + line.command + "', expected run, check, sweep or plot");
+  const std::string what = line.command == "plot" ? "results folder" : "scene file";
+  if (argc < 3) throw UsageError(line.command + ": missing the " + what);
+  line.path = argv[2];
+  if (line.path.rfind("--", 0) == 0)
+    throw UsageError(line.command + ": found the option '" + line.path + "' where the " + what + " goes, expected " +
+                     "pressdem " + line.command + " " + (line.command == "plot" ? "FOLDER" : "SCENE.yaml") +
+                     " [options]");
+  const std::vector<OptionSpec>& specs = known->second;
+  for (int k = 3; k < argc; ++k) {
+    const std::string a = argv[k];
+    const auto spec = std::find_if(specs.begin(), specs.end(), [&](const OptionSpec& o) { return a == o.name; });
+    if (spec == specs.end()) {
+      if (a.rfind("-", 0) == 0)
+        throw UsageError(line.command + ": unknown option '" + a + "', expected " + list_options(specs));
+      throw UsageError(line.command + ": unexpected argument '" + a + "' after the " + what + ", expected " +
+                       list_options(specs));
+    }
+    std::string value;
+    if (spec->value) {
+      if (k + 1 >= argc) throw UsageError(a + ": missing its value, expected " + spec->expected);
+      value = argv[k + 1];
+      if (value.rfind("--", 0) == 0)
+        throw UsageError(a + ": missing its value (found the option '" + value + "'), expected " + spec->expected);
+      if (value.empty()) throw UsageError(a + ": found '', expected " + spec->expected);
+      ++k;
+    }
+    if (const auto given = line.options.find(a); given != line.options.end())
+      throw UsageError(a + ": given twice" + (spec->value ? " ('" + given->second + "' and '" + value + "')" : "") +
+                       ", expected it at most once");
+    line.options[a] = value;
+  }
+  return line;
+}
+
+/// The value of --case: a whole number >= 0 in decimal digits only; one too large for 64 bits gives
+/// UINT64_MAX (out of every sweep's range, refused once the case count is known).
+std::uint64_t parse_case_index(const std::string& text) {
+  std::uint64_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec == std::errc::result_out_of_range && end == text.data() + text.size())
+    return std::numeric_limits<std::uint64_t>::max();
+  if (ec != std::errc() || end != text.data() + text.size())
+    throw UsageError("--case: found '" + text + "', expected a case index (a whole number >= 0)");
+  return value;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
+  CommandLine line;
+  std::optional<std::uint64_t> case_index;
+  try {
+    line = parse_command_line(argc, argv);
+    if (line.options.count("--case")) case_index = parse_case_index(line.options["--case"]);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "pressdem: %s\n", e.what());
     usage();
     return kExitInvalid;
   }
-  const std::string command = argv[1];
-  const std::string path = argv[2];
+  const std::string& command = line.command;
+  const std::string& path = line.path;
   pressdem::RunOptions options;
-  int case_index = -1;
-  for (int k = 3; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--quiet") options.quiet = true;
-    else if (a == "--restart" && k + 1 < argc) options.restart = argv[++k];
-    else if (a == "--output" && k + 1 < argc) options.output = argv[++k];
-    else if (a == "--case" && k + 1 < argc) case_index = std::atoi(argv[++k]);
-    else {
-      std::fprintf(stderr, "pressdem: unknown or incomplete option '%s'\n", a.c_str());
-      usage();
-      return kExitInvalid;
-    }
-  }
+  options.quiet = line.options.count("--quiet") > 0;
+  options.restart = line.options["--restart"];
+  options.output = line.options["--output"];
   try {
     if (command == "plot") {
       const bool sweep = std::filesystem::exists(path + "/summary.csv");
@@ -108,18 +204,15 @@ int main(int argc, char** argv) {
       return status == 0 ? 0 : 1;
     }
     if (command == "sweep") return pressdem::run_sweep(path, {self_executable(argv[0]), true});
-    if (command != "run" && command != "check") {
-      std::fprintf(stderr, "pressdem: unknown command '%s'\n", command.c_str());
-      usage();
-      return kExitInvalid;
-    }
     pressdem::Scene scene = pressdem::read_scene(path);
-    if (case_index >= 0) {
+    if (case_index) {
       const pressdem::SweepPlan plan = pressdem::expand_sweep(scene.text, path);
-      if (case_index >= static_cast<int>(plan.cases.size()))
-        throw pressdem::SceneError(path + ": --case " + std::to_string(case_index) + ": expected a case index from 0 to " +
-                                   std::to_string(plan.cases.size() - 1));
-      scene = pressdem::parse_sweep_case(plan, plan.cases[case_index], path);
+      if (*case_index >= plan.cases.size()) {
+        std::fprintf(stderr, "pressdem: --case: found '%s', expected a case index from 0 to %zu (%s has %zu sweep cases)\n",
+                     line.options["--case"].c_str(), plan.cases.size() - 1, path.c_str(), plan.cases.size());
+        return kExitInvalid;
+      }
+      scene = pressdem::parse_sweep_case(plan, plan.cases[*case_index], path);
     } else if (scene.has_sweep && command == "run") {
       std::fprintf(stderr, "pressdem: %s declares a sweep: run all cases with 'pressdem sweep %s', or one with --case K\n",
                    path.c_str(), path.c_str());

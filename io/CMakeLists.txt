@@ -9,6 +9,7 @@ add_library(pressdem_io STATIC
   scene_reader.cpp
   scene_walls.cpp
   sweep.cpp
+  text_escape.cpp
   yaml_map.cpp
   results_file.cpp
   xdmf.cpp

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "io/child_process.hpp"
+#include "io/text_escape.hpp"
 
 #ifndef PRESSDEM_SOURCE_DIR
 #define PRESSDEM_SOURCE_DIR "."
@@ -128,7 +129,8 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
   }
   std::ofstream j(folder + "/summary.json");
   j.precision(10);
-  j << "{\n  \"scene\": \"" << scene.name << "\",\n  \"steps\": " << sim.step_count() << ",\n  \"time\": " << sim.time()
+  j << "{\n  \"scene\": " << json_string(scene.name) << ",\n  \"steps\": " << sim.step_count()
+    << ",\n  \"time\": " << sim.time()
     << ",\n  \"particles\": " << sim.particles().size() << ",\n  \"wall_seconds\": " << s.wall_seconds
     << ",\n  \"threads\": " << s.threads << ",\n  \"particle_steps_per_second\": " << s.particle_steps_per_second
     << ",\n  \"servo_error\": " << s.servo_error << ",\n  \"energy_residual\": " << s.energy_residual
@@ -136,7 +138,7 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
     << ",\n  \"peak_heat_z_m\": " << s.peak_heat_z << ",\n  \"peak_sector_pressure\": " << s.peak_sector_pressure
     << ",\n  \"peak_sector_heat\": " << s.peak_sector_heat << ",\n  \"covers\": {";
   for (std::size_t c = 0; c < s.cover_names.size(); ++c)
-    j << (c ? ", " : "") << "\"" << s.cover_names[c] << "\": {\"mean_Pa\": " << s.cover_pressure_mean[c]
+    j << (c ? ", " : "") << json_string(s.cover_names[c]) << ": {\"mean_Pa\": " << s.cover_pressure_mean[c]
       << ", \"std_Pa\": " << s.cover_pressure_std[c] << "}";
   j << "}\n}\n";
 
@@ -145,9 +147,11 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
   row << "scene,steps,time_s,particles,wall_seconds,threads,particle_steps_per_second,servo_error,energy_residual,"
          "shaft_power_W,peak_casing_pressure_z_m,peak_heat_z_m,peak_sector_pressure,peak_sector_heat,"
          "mean_cover_pressure_Pa,std_cover_pressure_Pa";
-  for (const std::string& name : s.cover_names) row << ",mean_cover_pressure_" << name << "_Pa,std_cover_pressure_" << name << "_Pa";
+  for (const std::string& name : s.cover_names)
+    row << "," << csv_field("mean_cover_pressure_" + name + "_Pa") << ","
+        << csv_field("std_cover_pressure_" + name + "_Pa");
   row << "\n"
-      << scene.name << "," << sim.step_count() << "," << sim.time() << "," << sim.particles().size() << ","
+      << csv_field(scene.name) << "," << sim.step_count() << "," << sim.time() << "," << sim.particles().size() << ","
       << s.wall_seconds << "," << s.threads << "," << s.particle_steps_per_second << "," << s.servo_error << ","
       << s.energy_residual << "," << s.shaft_power << "," << s.peak_casing_pressure_z << "," << s.peak_heat_z << ","
       << s.peak_sector_pressure << "," << s.peak_sector_heat << ","

@@ -14,6 +14,7 @@
 
 #include "io/results_file.hpp"
 #include "io/scene.hpp"
+#include "io/text_escape.hpp"
 #include "io/yaml_map.hpp"
 
 namespace pressdem {
@@ -222,25 +223,30 @@ int run_sweep(const std::string& scene_path, const SweepOptions& options) {
   bool header_done = false;
   for (const SweepCase& c : plan.cases) {
     std::ifstream row_file(c.folder + "/summary_row.csv");
-    std::string header, row;
-    if (!std::getline(row_file, header) || !std::getline(row_file, row)) {
+    std::stringstream row_text;
+    row_text << row_file.rdbuf();
+    const std::vector<std::vector<std::string>> records = csv_parse(row_text.str());  // header, row
+    if (records.size() < 2) {
       std::fprintf(stderr, "pressdem: case %d left no summary (see %s/run.log)\n", c.index, c.folder.c_str());
       ++failures;
       continue;
     }
+    const std::vector<std::string>& row = records[1];
     if (!header_done) {
-      csv << "case,key,value," << header << "\n";
-      std::stringstream hs(header);
-      for (std::string h; std::getline(hs, h, ',');) header_names.push_back(h);
+      header_names = records[0];
+      std::vector<std::string> header = {"case", "key", "value"};
+      header.insert(header.end(), header_names.begin(), header_names.end());
+      csv << csv_record(header) << "\n";
       columns.assign(header_names.size() + 2, {});
       header_done = true;
     }
-    csv << c.index << "," << plan.key << "," << c.value << "," << row << "\n";
+    std::vector<std::string> fields = {std::to_string(c.index), plan.key, c.value};
+    fields.insert(fields.end(), row.begin(), row.end());
+    csv << csv_record(fields) << "\n";
     columns[0].push_back(c.index);
     columns[1].push_back(std::atof(c.value.c_str()));
-    std::stringstream rs(row);
-    std::size_t k = 0;
-    for (std::string v; std::getline(rs, v, ',') && k < header_names.size(); ++k) columns[k + 2].push_back(std::atof(v.c_str()));
+    for (std::size_t k = 0; k < row.size() && k < header_names.size(); ++k)
+      columns[k + 2].push_back(std::atof(row[k].c_str()));
   }
   csv.close();
   if (header_done) {

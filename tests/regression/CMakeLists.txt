@@ -83,3 +83,7 @@ set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS reg
 # No scene text reaches a shell: shell syntax in the name, output.directory and --output runs nothing
 # when the plots are drawn (after the run and by `pressdem plot`).
 pressdem_regression_test(regression_no_shell test_no_shell.py)
+
+# A strict command line (exit 2 and the exact message for every malformed call), and summary.json,
+# summary_row.csv and a sweep's summary.csv/summary.h5 that stay valid whatever the names hold.
+pressdem_regression_test(regression_cli_strict test_cli_strict.py)

@@ -78,3 +78,8 @@ pressdem_add_test(unit_large_page_allocator
   SOURCES test_large_page_allocator.cpp
   LABELS unit
   LIBS pressdem_core)
+
+pressdem_add_test(unit_text_escape
+  SOURCES test_text_escape.cpp
+  LABELS unit
+  LIBS pressdem_io)
