@@ -19,6 +19,7 @@
 #include <omp.h>
 
 #include "io/child_process.hpp"
+#include "io/folder_lock.hpp"
 #include "io/run_driver.hpp"
 #include "io/scene.hpp"
 #include "io/sweep.hpp"
@@ -39,7 +40,8 @@ void usage() {
                "       pressdem sweep SCENE.yaml\n"
                "       pressdem plot RESULTS_FOLDER\n"
                "Threads: OMP_NUM_THREADS (default: all cores). Exit status: 0 done, 2 invalid scene or usage,\n"
-               "3 stopped by a stability guard, 1 other failure, 128+N stopped by signal N (checkpoint written).\n");
+               "or the results folder in use by another run (FOLDER/run.lock), 3 stopped by a stability guard,\n"
+               "1 other failure, 128+N stopped by signal N (checkpoint written).\n");
 }
 
 void print_derived(const pressdem::Scene& s) {
@@ -228,6 +230,9 @@ int main(int argc, char** argv) {
     return pressdem::run_scene(scene, options);
   } catch (const pressdem::SceneError& e) {
     std::fprintf(stderr, "pressdem: invalid scene: %s\n", e.what());
+    return kExitInvalid;
+  } catch (const pressdem::FolderInUse& e) {
+    std::fprintf(stderr, "pressdem: %s\n", e.what());
     return kExitInvalid;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pressdem: %s\n", e.what());

@@ -1,6 +1,7 @@
 add_library(pressdem_io STATIC
   checkpoint.cpp
   child_process.cpp
+  folder_lock.cpp
   progress.cpp
   run_driver.cpp
   run_summary.cpp

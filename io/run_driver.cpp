@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "io/checkpoint.hpp"
+#include "io/folder_lock.hpp"
 #include "io/progress.hpp"
 #include "io/results_file.hpp"
 #include "io/run_summary.hpp"
@@ -101,9 +102,8 @@ void write_window(ResultsFile& out, const WindowResult& w) {
 std::string checkpoint_path(const std::string& folder) { return folder + "/checkpoint.bin"; }
 
 int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary_out) {
-  namespace fs = std::filesystem;
   const std::string folder = options.output.empty() ? scene.output.directory : options.output;
-  fs::create_directories(folder);
+  const FolderLock lock(folder);  // before anything is written there, held to the end: one run per folder
   {
     std::ofstream copy(folder + "/scene.yaml");
     copy << scene.text;

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
+#include "io/folder_lock.hpp"
 #include "io/results_file.hpp"
 #include "io/scene.hpp"
 #include "io/text_escape.hpp"
@@ -168,6 +170,10 @@ int run_sweep(const std::string& scene_path, const SweepOptions& options) {
   for (const SweepCase& c : plan.cases) parse_sweep_case(plan, c, scene_path);
 
   const Rank rank = mpi_rank();
+  // Rank 0 holds the sweep folder's lock to the end (a second sweep there is refused before it writes
+  // anything); each case's run takes its own folder's lock.
+  std::optional<FolderLock> lock;
+  if (rank.rank == 0) lock.emplace(plan.folder);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int parallel = plan.parallel_cases > 0 ? plan.parallel_cases : std::max(1, cores / plan.threads_per_case);
   std::vector<const SweepCase*> mine;

@@ -87,3 +87,8 @@ pressdem_regression_test(regression_no_shell test_no_shell.py)
 # A strict command line (exit 2 and the exact message for every malformed call), and summary.json,
 # summary_row.csv and a sweep's summary.csv/summary.h5 that stay valid whatever the names hold.
 pressdem_regression_test(regression_cli_strict test_cli_strict.py)
+
+# One run per results folder (FOLDER/run.lock): runs and sweeps on a folder in use are refused and the
+# running run's results equal the undisturbed reference run's; stale locks are taken over.
+pressdem_regression_test(regression_folder_lock test_folder_lock.py ARGS --reference ${reference})
+set_tests_properties(regression_folder_lock PROPERTIES FIXTURES_REQUIRED regression_long_reference)

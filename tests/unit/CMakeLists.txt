@@ -83,3 +83,8 @@ pressdem_add_test(unit_text_escape
   SOURCES test_text_escape.cpp
   LABELS unit
   LIBS pressdem_io)
+
+pressdem_add_test(unit_folder_lock
+  SOURCES test_folder_lock.cpp
+  LABELS unit
+  LIBS pressdem_io)
