@@ -151,7 +151,8 @@ CASES = {
                                "pressdem: {f} declares a sweep: run all cases with 'pressdem sweep {f}', or one with "
                                "--case K", []),
     "sweep_case_out_of_range": (("plots: false", "plots: false\nsweep:\n  key: material.density\n  values: [400, 500]"),
-                                "{f}: --case 2: expected a case index from 0 to 1", ["--case", "2"]),
+                                "--case: found '2', expected a case index from 0 to 1 ({f} has 2 sweep cases)",
+                                ["--case", "2"]),
     # not a scene at all
     "malformed_yaml": (("  friction: 0.1\n", "  friction: [0.1\n"), "{f}:{L+1}: malformed YAML:", "run"),
     "tab_indentation": (("  friction: 0.1\n", "\tfriction: 0.1\n"), "{f}:{L}: malformed YAML:", "run"),
