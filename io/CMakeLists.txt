@@ -1,5 +1,7 @@
 add_library(pressdem_io STATIC
   checkpoint.cpp
+  child_process.cpp
+  folder_lock.cpp
   progress.cpp
   run_driver.cpp
   run_summary.cpp
@@ -8,6 +10,7 @@ add_library(pressdem_io STATIC
   scene_reader.cpp
   scene_walls.cpp
   sweep.cpp
+  text_escape.cpp
   yaml_map.cpp
   results_file.cpp
   xdmf.cpp

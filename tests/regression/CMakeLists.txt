@@ -79,3 +79,16 @@ set_tests_properties(regression_bench_alternate PROPERTIES LABELS regression TIM
 add_test(NAME regression_bench_alternate_bad_rounds COMMAND ${alternate} 0 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} bed_throughput)
 set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS regression
   PASS_REGULAR_EXPRESSION "alternate.sh: ROUNDS must be a positive whole number, got '0'")
+
+# No scene text reaches a shell: shell syntax in the name, output.directory and --output runs nothing
+# when the plots are drawn (after the run and by `pressdem plot`).
+pressdem_regression_test(regression_no_shell test_no_shell.py)
+
+# A strict command line (exit 2 and the exact message for every malformed call), and summary.json,
+# summary_row.csv and a sweep's summary.csv/summary.h5 that stay valid whatever the names hold.
+pressdem_regression_test(regression_cli_strict test_cli_strict.py)
+
+# One run per results folder (FOLDER/run.lock): runs and sweeps on a folder in use are refused and the
+# running run's results equal the undisturbed reference run's; stale locks are taken over.
+pressdem_regression_test(regression_folder_lock test_folder_lock.py ARGS --reference ${reference})
+set_tests_properties(regression_folder_lock PROPERTIES FIXTURES_REQUIRED regression_long_reference)
