@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Two builds of pressdem on one benchmark, run by run in alternation (A, B, A, B, ...), so that the
-# machine's minute-to-minute changes of speed fall on both alike (docs/performance.md).
+# machine's minute-to-minute changes of speed fall on both alike (docs/performance.md, "How to run them").
 #
 # usage: bench/alternate.sh ROUNDS BUILD_A BUILD_B BENCH [ARGS...]
 #   ROUNDS   rounds of one A run and one B run

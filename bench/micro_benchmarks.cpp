@@ -115,8 +115,8 @@ void cache_line_round_trip(benchmark::State& state) {
 BENCHMARK(cache_line_round_trip)->Threads(2)->Iterations(200000)->UseRealTime();
 
 /// The same contacts through LinearContactLaw::evaluate one at a time (kinematics as the batch
-/// derives them): against pair_batch_law, what batching gains (the wall loop batched its contacts
-/// too on 2026-12-16, physics/wall_batch.hpp).
+/// derives them): against pair_batch_law, what batching gains (the wall loop batches its contacts
+/// too, physics/wall_batch.hpp).
 void scalar_contact_law(benchmark::State& state) {
   using namespace pressdem;
   const PairBatch b = bed_like_batch();

@@ -1,4 +1,4 @@
-# OKB-1 press head, reference scene (DESIGN.md section 7): filled by the circle- and helix-driven
+# OKB-1 press head, reference scene (ARCHITECTURE.md §4): filled by the circle- and helix-driven
 # method of the reference study (section 2.3) and settled under gravity with the worm still.
 # Units: SI (m, s, kg, N, rad; angles of the worm in degrees where the key says so).
 name: okb1_fill

@@ -2,9 +2,9 @@
 /// Storage of the engine's per-ball and per-list-entry arrays: large ones on transparent huge pages.
 ///
 /// Every step streams these arrays from memory once a scene outgrows the caches (about 620 MB at
-/// 10^6 balls). On 4 KiB pages the translations of that footprint outgrow the TLBs (the reading of
-/// the measurement: the 1e6 bed ran 5 to 6 % faster on huge pages, docs/performance.md,
-/// "2026-12-22"; no counters on the machine to show the misses). An allocation of at least
+/// 10^6 balls). On 4 KiB pages the translations of that footprint outgrow the TLBs: the 1e6 bed runs
+/// 5 to 6 % faster on huge pages (ARCHITECTURE.md §10; the machine has no counters to show the TLB
+/// misses themselves). An allocation of at least
 /// kLargePageBytes starts on a large-page boundary and its whole large pages are marked
 /// MADV_HUGEPAGE before anything touches them, so that the kernel backs them with 2 MiB pages where
 /// transparent huge pages are enabled (`always` or `madvise` in
@@ -75,9 +75,9 @@ inline constexpr std::size_t kSmallPageBytes = 4096;
 /// the next then stays in its allocation, and one that keeps growing is not moved often), and
 /// writes a byte into every page of the room; v's size and elements are unchanged. v then grows up
 /// to that room without allocating or faulting a page in. A first write to a page costs about 10 us
-/// on this virtual machine: the bed's first list rebuild in the step loop faulted 622 pages in and
-/// took 10.2 ms against 4.9 ms for the later ones (docs/performance.md, "2026-12-23"). Resizing
-/// would not touch the room: Eigen's vectors leave their coefficients unwritten.
+/// on the development machine: a list rebuild of the 20 x 20 x 50 bed that faults its 622 pages in
+/// takes 10.2 ms against 4.9 ms without (ARCHITECTURE.md §2). Resizing would not touch the room:
+/// Eigen's vectors leave their coefficients unwritten.
 template <class Vector>
 void reserve_touched(Vector& v, std::size_t count) {
   if (v.capacity() >= count) return;

@@ -13,8 +13,8 @@ namespace pressdem {
 /// Cells per layer of one band of the storage order (see cell_order()). A ball's partner one layer
 /// up then lies about one band layer on (a few hundred balls in a dense bed, against 10^4 in a
 /// raster of the 1e6 bed), so that the balls between the pair loop's rows and their farthest
-/// partners can stay in a core's own cache at any bed size. 2048 was the fastest of 1024 to 16384
-/// for the 1e6 bed (docs/performance.md, "2026-12-22").
+/// partners can stay in a core's own cache at any bed size. 2048 is the fastest of 1024 to 16384
+/// for the 1e6 bed (ARCHITECTURE.md §6).
 inline constexpr std::size_t kOrderBandCells = 2048;
 
 class NeighbourList {

@@ -4,7 +4,7 @@
 /// The helicoid (rho cos t, rho sin t, z0 + c t) has area element |X_rho x X_t| = sqrt(rho^2 + c^2),
 /// so a patch of angular span dtheta between radii rho0 and rho1 has area
 ///   dtheta * [F(rho1) - F(rho0)],  F(rho) = rho/2 sqrt(rho^2 + c^2) + c^2/2 ln(rho + sqrt(rho^2 + c^2))
-/// (DESIGN.md section 6).  c = pitch / (2 pi) (m/rad), radii in m, angles in rad, areas in m^2.
+/// (ARCHITECTURE.md §8).  c = pitch / (2 pi) (m/rad), radii in m, angles in rad, areas in m^2.
 
 namespace pressdem {
 

@@ -93,7 +93,7 @@ struct LinearContactLaw {
   /// part (c.vx .. c.vz, in place) and rotates the shear history into the current tangent plane
   /// keeping its length (objectivity; c.sx .. c.sz, in place). A batch may run the two stages as two
   /// loops over its lanes, each with a shorter chain of divisions and square roots (PairBatch's law
-  /// took 15 % less time so on the AVX2 machine of docs/performance.md); every value rounds as in apply().
+  /// takes 15 % less time so on an AVX2 machine, ARCHITECTURE.md §10); every value rounds as in apply().
   [[gnu::always_inline]] inline void split_motion(ContactLane& c) const noexcept {
     double old_len2, new_len2;
     project_motion(c, old_len2, new_len2);

@@ -3,7 +3,7 @@
 
 Standard library only.  SI units, axis z.
 
-Scene (docs/peers.md, shared/DESIGN.md section 7):
+Scene (docs/peers.md; the reference scene, ARCHITECTURE.md §4):
   casing inner radius R, shaft radius r, square thread of pitch p whose axial thickness is
   p * thickness_deg / 360, thread tip at the casing radius, worm from z = 0 to z = L_worm,
   closing covers (annular discs r..R) at z = 0 and z = L_case.  Shaft and casing run from

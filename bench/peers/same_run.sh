@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# pressdem against its peers in one run, one after the other on the same machine (docs/performance.md):
+# pressdem against its peers in one run, one after the other on the same machine (docs/performance.md,
+# "Against the peers"):
 #   1. the dense bed: LAMMPS (../shared/peers/lammps_bed.in, 1 and 2 ranks) and
 #      build/bench/bed_throughput 20 20 50 (1 and 2 threads), interleaved run by run;
 #   2. the press head with 2 mm balls: LIGGGHTS (bench/peers/liggghts_press.in, 1 and 2 ranks), then
@@ -37,8 +38,8 @@ bind=(env OMP_PROC_BIND="${OMP_PROC_BIND:-close}" OMP_PLACES="${OMP_PLACES:-core
 mkdir -p "$(dirname "$out")"
 : > "$out"
 # How far apart the VM's two cores are: the time to hand one cache line between them (median of 3).
-# The host may move the cores between runs; a far pair (about 180 ns against 50 on 2026-12-21)
-# costs every code's second thread more (docs/performance.md).
+# The host may move the cores between runs; a far pair (150 ns and more, against under 80 for a
+# near one) costs every code's second thread more (docs/performance.md, "How to run them").
 handover() {
   if [[ -x "$build/bench/micro_benchmarks" ]]; then
     "$build/bench/micro_benchmarks" --benchmark_filter=cache_line_round_trip --benchmark_repetitions=3 \

@@ -1,4 +1,4 @@
-// Helicoid patch areas (DESIGN.md 6) against numerical integration of |dX/drho x dX/dt| over the patch.
+// Helicoid patch areas (ARCHITECTURE.md §8) against numerical integration of |dX/drho x dX/dt| over the patch.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // Casing, Shaft and AnnularDisc against the brute-force reference (brute_force.hpp) on the
-// reference geometry (DESIGN.md 7): casing radius 30 mm, shaft radius 15 mm, cover at z = 0.35.
+// reference geometry (ARCHITECTURE.md §4): casing radius 30 mm, shaft radius 15 mm, cover at z = 0.35.
 #include <catch2/catch.hpp>
 
 #include "geometry/annular_disc.hpp"

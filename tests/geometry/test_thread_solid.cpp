@@ -1,5 +1,5 @@
 // ThreadSolid against the brute-force reference (brute_force.hpp) on the reference geometry
-// (DESIGN.md 7): R = 30 mm, r_root = 15 mm, P = 50 mm, z in [0, 0.3], beta in {0, 22.5, 45, 90, 112.5} deg.
+// (ARCHITECTURE.md §4): R = 30 mm, r_root = 15 mm, P = 50 mm, z in [0, 0.3], beta in {0, 22.5, 45, 90, 112.5} deg.
 #include <catch2/catch.hpp>
 
 #include <ctime>

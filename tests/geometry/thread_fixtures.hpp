@@ -1,5 +1,5 @@
 #pragma once
-// Reference geometry of the tests (DESIGN.md section 7): casing radius 30 mm, root 15 mm, pitch 50 mm,
+// Reference geometry of the tests (ARCHITECTURE.md §4): casing radius 30 mm, root 15 mm, pitch 50 mm,
 // worm z in [0, 0.3]; and an independent parametric description of a thread section's exposed faces
 // written from the ThreadSpec definition (thread_solid.hpp), for the brute-force reference.
 #include <cmath>

@@ -1,4 +1,4 @@
-/// Bookkeeping of the press measurements (reference paper, section 2.6; DESIGN.md section 6) in the
+/// Bookkeeping of the press measurements (reference paper, section 2.6; ARCHITECTURE.md §8) in the
 /// main scene (configs/okb1_main.yaml, shortened to 0.1 s with 500-step windows), run as the run driver
 /// runs it (io/run_driver.cpp: servo cover, helicoid sectors from the live worm pose), with a second
 /// observer of our own beside PressMeasurements:

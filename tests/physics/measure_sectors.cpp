@@ -1,4 +1,4 @@
-/// Helicoid sectors of the worm's front face (reference paper, section 3.2; DESIGN.md section 6):
+/// Helicoid sectors of the worm's front face (reference paper, section 3.2; ARCHITECTURE.md §8):
 /// numbering of synthetic contact points placed on the face at known angles back from the thread's
 /// end, and the sector areas against the closed-form helicoid patch area.
 #include <cmath>
@@ -18,7 +18,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kSector = kPi / 3.0;  // 60 deg
 
-/// The OKB-1 worm of configs/okb1_main.yaml (DESIGN.md section 7): one section from z = 0 to 0.3 m,
+/// The OKB-1 worm of configs/okb1_main.yaml (ARCHITECTURE.md §4): one section from z = 0 to 0.3 m,
 /// pitch 50 mm, 90 deg thread, root 15 mm, tip 30 mm, left-handed; six turns of front face.
 WormSpec okb1_worm(double length = 0.300) {
   WormSpec spec;
@@ -58,7 +58,7 @@ Vec3 front_face_point(const Wall& wall, const WormSpec& spec, double rho, double
   return wall.motion.point_to_world(Vec3(rho * std::cos(theta), rho * std::sin(theta), z_end - c * back));
 }
 
-/// DESIGN.md section 6: dtheta * [F(rho)] from r_root to R, F(rho) = rho/2 sqrt(rho^2 + c^2) + c^2/2 ln(rho +
+/// ARCHITECTURE.md §8: dtheta * [F(rho)] from r_root to R, F(rho) = rho/2 sqrt(rho^2 + c^2) + c^2/2 ln(rho +
 /// sqrt(rho^2 + c^2)); written out here independently of geometry/helicoid_patch.cpp, in long double.
 double design_sector_area(double dtheta, double r_root, double r_tip, double c) {
   auto F = [c](long double rho) {
@@ -94,7 +94,7 @@ TEST_CASE("a contact point on the front face lands in the sector of its angle ba
           "[physics][measure][sectors]") {
   const WormSpec spec = okb1_worm();
   const int turns = 2;
-  // Expected value: DESIGN.md section 6 / helicoid_sectors.hpp, sector = floor(angle / 60 deg) for
+  // Expected value: ARCHITECTURE.md §8 / helicoid_sectors.hpp, sector = floor(angle / 60 deg) for
   // angles within the last `turns` turns, -1 beyond; the angles below sit 1e-7 rad (0.4 um of arc at the
   // tip) on either side of the sector boundaries, in the middle of sectors, and past the measured turns.
   struct Probe {
@@ -143,12 +143,12 @@ TEST_CASE("sector areas of a single-section worm equal the closed-form helicoid 
       REQUIRE(areas.size() == static_cast<std::size_t>(kSectorsPerTurn * turns));
       const double expected = design_sector_area(kSector, 0.015, 0.030, c);
       const double quadrature = quadrature_sector_area(kSector, 0.015, 0.030, c);
-      INFO(std::setprecision(16) << "pitch " << pitch << " m, turns " << turns << ": DESIGN formula " << expected
+      INFO(std::setprecision(16) << "pitch " << pitch << " m, turns " << turns << ": exact formula " << expected
                                  << " m^2, quadrature " << quadrature << " m^2, first sector " << areas.front()
                                  << " m^2");
       // The closed form against the integral of the area element (round-off only).
       CHECK(std::abs(quadrature / expected - 1.0) < 1e-12);
-      // Expected: DESIGN.md section 6 formula; tolerance 1e-12 relative (round-off of a few operations).
+      // Expected: ARCHITECTURE.md §8 formula; tolerance 1e-12 relative (round-off of a few operations).
       for (double a : areas) CHECK(std::abs(a / expected - 1.0) < 1e-12);
     }
   }

@@ -1,8 +1,8 @@
 /// The reference 7 mm ball striking the front face of a still square-thread worm (one section,
-/// beta = 90 deg, the reference thread of DESIGN.md section 7): normal restitution of the linear
+/// beta = 90 deg, the reference thread of ARCHITECTURE.md §4): normal restitution of the linear
 /// contact law and the contact normal against the analytic helicoid normal.
 ///
-/// Helicoid front face (thread_solid.hpp, DESIGN.md section 5): X(rho, t) = (rho cos t, rho sin t,
+/// Helicoid front face (thread_solid.hpp, ARCHITECTURE.md §7): X(rho, t) = (rho cos t, rho sin t,
 /// z0 + h c t), c = pitch / 2 pi. Its normal X_rho x X_t = (h c sin t, -h c cos t, rho) has a positive
 /// z component, so it is the normal toward the free side of the FRONT face (which faces +z). It does
 /// not depend on the phase z0, so it holds in world coordinates for any worm angle with t the world
@@ -167,7 +167,7 @@ TEST_CASE("axial drop on the still helicoid: e = 1 undamped, contact normal = an
 TEST_CASE("impact along the helicoid normal with local damping 0.14: e = sqrt((1-a)/(1+a))",
           "[physics][press][helicoid][damping]") {
   single_thread();
-  // Cundall's local damping (PFC manual; DESIGN.md section 4) acts per Cartesian component,
+  // Cundall's local damping (PFC manual; ARCHITECTURE.md §4) acts per Cartesian component,
   // -a |F_k| sign(v_k). For a ball moving along the contact normal (velocity and force both parallel to
   // n) every component changes sign with the normal velocity, the damping force is -a Fn sign(v_n) n,
   // and the contact is the 1-D damped spring of test_impact.cpp: stiffness k(1+a) loading, k(1-a)

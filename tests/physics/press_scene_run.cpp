@@ -3,7 +3,7 @@
 /// pi rad/s (Table 1 of the paper). Checks containment (no ball centre inside the thread solid, the
 /// shaft or a cover, or outside the casing) and the energy ledger with moving walls:
 ///   wall work = delta(kinetic + spring) + slip + damping - gravity work
-/// (DESIGN.md section 4), i.e. EnergyLedger::residual() small against the wall work.
+/// (ARCHITECTURE.md §4), i.e. EnergyLedger::residual() small against the wall work.
 ///
 /// Two runs: a short one for the regular suite and a full revolution (2 s, 62500 steps) labelled
 /// validation (hidden Catch2 tag [.validation], its own ctest entry).
@@ -139,7 +139,7 @@ void report_and_check(const SceneRun& r, double duration, double residual_tolera
   CHECK((r.max_speed + tip_speed) * r.check_every * r.dt < r.min_centre_distance);
   // A ball whose centre reaches a surface has overlap 1; the guard stops at 0.5 (guards.hpp).
   CHECK(r.worst_overlap < 0.5);
-  // Energy closure (DESIGN.md section 4): the turning worm and shaft are the only walls doing work.
+  // Energy closure (ARCHITECTURE.md §4): the turning worm and shaft are the only walls doing work.
   CHECK(l.wall_work > 0.0);
   CHECK(l.wall_work == Approx(r.worm_work + r.shaft_work).epsilon(1e-9));
   CHECK(std::abs(l.residual()) < residual_tolerance * l.wall_work);

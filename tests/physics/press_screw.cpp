@@ -1,6 +1,6 @@
 /// The worm as a screw: the reference ball held on a frictionless axial rail (it may only move along
 /// z, and may not spin) rests by gravity (along -z here) on the front face of the worm turning at
-/// pi rad/s (pitch 50 mm, left-handed, beta = 90 deg: the reference thread of DESIGN.md section 7).
+/// pi rad/s (pitch 50 mm, left-handed, beta = 90 deg: the reference thread of ARCHITECTURE.md §4).
 /// Checks the conveying speed (kinematics of the helicoid) and the driving torque (the power-screw
 /// relation of a square thread).
 ///

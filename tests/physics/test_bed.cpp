@@ -1,5 +1,5 @@
 /// A settling bed of 1000 reference balls: the energy ledger closes, and the trajectory does not depend
-/// on the number of OpenMP threads (DESIGN.md section 3: one race-free strategy, fixed-order reductions).
+/// on the number of OpenMP threads (ARCHITECTURE.md §5: one race-free strategy, fixed-order reductions).
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -123,8 +123,8 @@ TEST_CASE("1, 2 and 3 threads give the same trajectory of a bed of 15 blocks", "
 TEST_CASE("re-sorting the particles does not change the bed trajectory beyond round-off", "[physics][bed]") {
   // Re-sorting permutes storage and carries the tangential history by id, and cuts the pair regions
   // anew; only the summation order of the contact forces changes. Its round-off grows to 1.6e-9 of the
-  // radius in these 1000 steps; a mis-signed history (every shear negated at each re-sort) moved the
-  // balls by 5.7e-3 of the radius (both measured 2026-12-22).
+  // radius in these 1000 steps; a mis-signed history (every shear negated at each re-sort) moves the
+  // balls by 5.7e-3 of the radius (both measured on this bed).
   omp_set_num_threads(1);
   std::size_t moved_slots = 0;
   auto trajectory = [&](int resort_every_steps) {

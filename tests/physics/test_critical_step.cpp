@@ -1,6 +1,6 @@
 /// The critical time step: central differences are stable for every contact mode while w dt < 2. For a
 /// ball on a wall the stiffest mode is the sticking tangential spring coupled to rotation,
-/// 1/m_eff = 1/m + R^2/I = 3.5/m, so dt_crit = 2 / sqrt(3.5 ks / m) (DESIGN.md section 4; O'Sullivan &
+/// 1/m_eff = 1/m + R^2/I = 3.5/m, so dt_crit = 2 / sqrt(3.5 ks / m) (ARCHITECTURE.md §4; O'Sullivan &
 /// Bray 2004 for the rotational contribution). Just below it the run stays bounded; just above it the
 /// guards stop the run and say so.
 #include <cmath>

@@ -47,9 +47,7 @@ pressdem_regression_test(regression_kill_after_checkpoint test_kill.py ARGS --re
 pressdem_regression_test(regression_sigint test_signals.py ARGS --reference ${reference} --signal INT)
 pressdem_regression_test(regression_sigterm test_signals.py ARGS --reference ${reference} --signal TERM)
 # The continued run's results.h5 equals the uninterrupted one's: nothing recorded twice (restart calls
-# ResultsFile::truncate_after) and nothing lost. Known bug (io/run_driver.cpp): the checkpoint is written
-# without flushing results.h5 first, so a crash right after it loses the rows recorded since the last
-# flush for good (the continued run starts after them).
+# ResultsFile::truncate_after) and nothing lost (the run flushes results.h5 before each checkpoint).
 pressdem_regression_test(regression_kill_exact_results test_kill.py ARGS --reference ${reference} --exact-results)
 pressdem_regression_test(regression_kill_after_checkpoint_exact_results test_kill.py
                          ARGS --reference ${reference} --when checkpoint --exact-results)

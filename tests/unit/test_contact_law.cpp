@@ -1,5 +1,5 @@
 /// LinearContactLaw under prescribed motion (no integrator involved): the linear spring-Coulomb
-/// model of Cundall & Strack (1979), as in the PFC linear contact model, DESIGN.md section 4.
+/// model of Cundall & Strack (1979), as in the PFC linear contact model, ARCHITECTURE.md §4.
 #include <cmath>
 #include <vector>
 

@@ -1,5 +1,5 @@
 /// Verlet neighbour list against the brute-force O(N^2) pair set, and the id-keyed contact history
-/// it carries across rebuilds and cell re-sorting (DESIGN.md section 3).
+/// it carries across rebuilds and cell re-sorting (ARCHITECTURE.md §2).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

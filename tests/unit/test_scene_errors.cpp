@@ -1,5 +1,5 @@
 /// Bad scene files are refused with a message naming file, line, key, what was found and what was
-/// expected (DESIGN.md section 8), and the CLI exits with status 2 without creating a results folder.
+/// expected (ARCHITECTURE.md §9), and the CLI exits with status 2 without creating a results folder.
 #include <sys/wait.h>
 #include <unistd.h>
 

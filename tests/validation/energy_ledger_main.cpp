@@ -1,4 +1,4 @@
-/// Energy ledger of the main scene (DESIGN.md section 4): over one revolution of the worm (2 s at
+/// Energy ledger of the main scene (ARCHITECTURE.md §4): over one revolution of the worm (2 s at
 /// pi rad/s) the ledger closes within 1 % of the cumulative shaft work, and halving the time step
 /// (time.dt_fraction 0.2 -> 0.1) shrinks the residual (compared after 0.5 s, see the test).
 ///
@@ -93,7 +93,7 @@ TEST_CASE("okb1_main: the energy ledger closes within 1 % of the shaft work over
   REQUIRE(std::abs(c_half.time - compared) < 1e-3);
   REQUIRE(std::abs(f.time - compared) < 1e-3);
   // Expected 0 (an exact ledger); tolerance 1 % of the shaft work after one revolution (the
-  // validation requirement for DESIGN.md section 4's ledger). Measured (this build): 1.4e-4.
+  // validation requirement for ARCHITECTURE.md §4's ledger). Measured (this build): 1.4e-4.
   CHECK(std::abs(c.residual) / c.shaft_work < 0.01);
   // Convergence: the residual is a time-discretisation error, so it shrinks with dt: measured 4.7e-5 J
   // at dt_fraction 0.2 and 1.6e-5 J at 0.1 after 0.5 s.

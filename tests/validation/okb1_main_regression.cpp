@@ -17,10 +17,10 @@
 /// (residual), 0.078 (slip), 0.099 (shaft work) and 0.048 (servo position). That is as much as a real
 /// physics change: friction 0.1 -> 0.11 moved them by 0.21, 0.05, 0.16, 0.005, 0.036, 0.012, 0.091, 0.048;
 /// kn 2000 -> 2200 by 0.025, 0.075, 0.22, 0.003, 0.02, 0.0017, 0.031, 0.016. Starting in cell order
-/// instead of the fill's order (2026-12-15, a change of summation order only) moved them by 0.126,
+/// instead of the fill's order (a change of summation order only) moved them by 0.126,
 /// 0.046, 0.139, 0.0107, 0.020, 0.0098, 0.087, 0.022: the cover pressures by four times the spread of
 /// the seven trials, so their loose tolerance is 0.025, not 0.01. Cutting the pair regions by cost
-/// (2026-12-22, again summation order only) moved them by 0.070, 0.061, 0.274 (sectors: above the
+/// (again summation order only) moved them by 0.070, 0.061, 0.274 (sectors: above the
 /// trials' 0.17, inside the loose 0.35), 0.0069, 0.072, 0.052, 0.054, 0.0059. So a tolerance on aggregates
 /// that survives a round-off change cannot see a 10 % physics change in a 0.5 s run. Hence two tiers:
 ///  - a build listed with the figures (compiler, instruction set, C library: build_fingerprint()
