@@ -154,8 +154,9 @@ struct LinearContactLaw {
     const double fsx = -ks * c.sx, fsy = -ks * c.sy, fsz = -ks * c.sz;
     // Work put in by the relative motion (trapezoidal force, as the integrator sees it) minus the
     // change of stored energy: exactly what the spring did not store.
-    // The rotated history's squared length as g++ rounded it when both stages were one loop body
-    // (x^2 fused onto y^2, then z^2): written out, so that the two-loop batches round it the same.
+    // The rotated history's squared length with its fused multiply-adds written out (x^2 fused onto
+    // y^2, then z^2), so that the one-loop and the two-loop batches round it alike whatever the
+    // compiler would fuse, and the stored regression figures hold.
     const double rotated_len2 = std::fma(rz, rz, std::fma(rx, rx, ry * ry));
     const double slip = 0.5 * ks * ((rx + c.sx) * ix + (ry + c.sy) * iy + (rz + c.sz) * iz) -
                         0.5 * ks * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz - rotated_len2);
