@@ -93,7 +93,7 @@ struct LinearContactLaw {
   /// part (c.vx .. c.vz, in place) and rotates the shear history into the current tangent plane
   /// keeping its length (objectivity; c.sx .. c.sz, in place). A batch may run the two stages as two
   /// loops over its lanes, each with a shorter chain of divisions and square roots (PairBatch's law
-  /// took 15 % less time so on the AVX2 machine of docs/performance.md); every value rounds as in apply().
+  /// takes 15 % less time so on an AVX2 machine, ARCHITECTURE.md §10); every value rounds as in apply().
   [[gnu::always_inline]] inline void split_motion(ContactLane& c) const noexcept {
     double old_len2, new_len2;
     project_motion(c, old_len2, new_len2);
@@ -154,8 +154,9 @@ struct LinearContactLaw {
     const double fsx = -ks * c.sx, fsy = -ks * c.sy, fsz = -ks * c.sz;
     // Work put in by the relative motion (trapezoidal force, as the integrator sees it) minus the
     // change of stored energy: exactly what the spring did not store.
-    // The rotated history's squared length as g++ rounded it when both stages were one loop body
-    // (x^2 fused onto y^2, then z^2): written out, so that the two-loop batches round it the same.
+    // The rotated history's squared length with its fused multiply-adds written out (x^2 fused onto
+    // y^2, then z^2), so that the one-loop and the two-loop batches round it alike whatever the
+    // compiler would fuse, and the stored regression figures hold.
     const double rotated_len2 = std::fma(rz, rz, std::fma(rx, rx, ry * ry));
     const double slip = 0.5 * ks * ((rx + c.sx) * ix + (ry + c.sy) * iy + (rz + c.sz) * iz) -
                         0.5 * ks * (c.sx * c.sx + c.sy * c.sy + c.sz * c.sz - rotated_len2);
