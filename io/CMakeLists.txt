@@ -1,4 +1,5 @@
 add_library(pressdem_io STATIC
+  atomic_file.cpp
   checkpoint.cpp
   progress.cpp
   run_driver.cpp

@@ -1,19 +1,21 @@
 #include "io/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <type_traits>
+
+#include "io/atomic_file.hpp"
 
 namespace pressdem {
 
 namespace {
 
-constexpr char kMagic[16] = "PRESSDEM-CKPT-3";
+constexpr char kMagic[16] = "PRESSDEM-CKPT-4";
+constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);
 
 class Writer {
  public:
@@ -38,46 +40,66 @@ class Writer {
     pod<std::uint64_t>(v.size());
     for (const Vec3& x : v) vec3(x);
   }
-  std::vector<char> bytes;
+  std::string bytes;
 };
 
+/// Reads the fields of a checkpoint whose checksum matched. Every count is checked against the
+/// bytes left and, where the scene fixes it, against the scene before anything is allocated.
 class Reader {
  public:
-  Reader(std::vector<char> data, std::string file) : data_(std::move(data)), file_(std::move(file)) {}
+  Reader(const char* data, std::size_t size, std::string file) : data_(data), size_(size), file_(std::move(file)) {}
+  [[noreturn]] void corrupt(const std::string& what) const {
+    throw std::runtime_error(file_ + ": checkpoint is inconsistent (" + what + ")");
+  }
   template <class T>
   T pod() {
     static_assert(std::is_trivially_copyable_v<T>);
-    if (pos_ + sizeof(T) > data_.size()) throw std::runtime_error(file_ + ": checkpoint is truncated");
+    if (sizeof(T) > size_ - pos_) corrupt("it ends inside a field");
     T v;
-    std::memcpy(&v, data_.data() + pos_, sizeof(T));
+    std::memcpy(&v, data_ + pos_, sizeof(T));
     pos_ += sizeof(T);
+    return v;
+  }
+  double finite(const char* what) {
+    const double v = pod<double>();
+    if (!std::isfinite(v)) corrupt(std::string(what) + " is not finite");
     return v;
   }
   Vec3 vec3() {
     const double x = pod<double>(), y = pod<double>(), z = pod<double>();
     return {x, y, z};
   }
-  std::uint64_t count() {
+  /// A count of items of item_bytes each that must fit in the bytes left.
+  std::size_t count(std::size_t item_bytes, const char* what) {
     const auto n = pod<std::uint64_t>();
-    if (n > data_.size()) throw std::runtime_error(file_ + ": checkpoint is corrupt (bad array length)");
+    if (item_bytes > 0 && n > (size_ - pos_) / item_bytes)
+      corrupt(std::string(what) + ": " + std::to_string(n) + " entries do not fit in the file");
+    return static_cast<std::size_t>(n);
+  }
+  /// A count the scene fixes.
+  std::size_t count(std::size_t item_bytes, const char* what, std::size_t expected) {
+    const std::size_t n = count(item_bytes, what);
+    if (n != expected)
+      corrupt(std::string(what) + " has " + std::to_string(n) + " entries, the scene " + std::to_string(expected));
     return n;
   }
   template <class T, class Array = std::vector<T>>
-  Array pods() {
-    Array v(count());
+  Array pods(const char* what, std::size_t expected) {
+    Array v(count(sizeof(T), what, expected));
     for (T& x : v) x = pod<T>();
     return v;
   }
   template <class Array = std::vector<Vec3>>
-  Array vec3s() {
-    Array v(count());
+  Array vec3s(const char* what, std::size_t expected) {
+    Array v(count(3 * sizeof(double), what, expected));
     for (Vec3& x : v) x = vec3();
     return v;
   }
-  bool at_end() const { return pos_ == data_.size(); }
+  bool at_end() const { return pos_ == size_; }
 
  private:
-  std::vector<char> data_;
+  const char* data_;
+  std::size_t size_;
   std::string file_;
   std::size_t pos_ = 0;
 };
@@ -113,36 +135,81 @@ void write_window(Writer& w, const WindowResult& x) {
   w.pod(x.heat_energy);
   w.pod(x.ledger);
 }
-WindowResult read_window(Reader& r) {
+WindowResult read_window(Reader& r, const CheckpointShape& scene) {
   WindowResult x;
   x.step_begin = r.pod<std::uint64_t>();
   x.step_end = r.pod<std::uint64_t>();
   x.time_begin = r.pod<double>();
   x.time_end = r.pod<double>();
-  x.cover_pressure = r.pods<double>();
-  x.casing_pressure = r.pods<double>();
-  x.heat_rate = r.pods<double>();
-  x.sector_pressure = r.pods<double>();
-  x.sector_heat_flux = r.pods<double>();
+  x.cover_pressure = r.pods<double>("a window's cover pressures", scene.covers);
+  x.casing_pressure = r.pods<double>("a window's casing pressures", scene.casing_bins);
+  x.heat_rate = r.pods<double>("a window's heat rates", scene.heat_bins);
+  x.sector_pressure = r.pods<double>("a window's sector pressures", scene.sectors);
+  x.sector_heat_flux = r.pods<double>("a window's sector heat fluxes", scene.sectors);
   x.shaft_torque = r.pod<double>();
   x.shaft_power = r.pod<double>();
   x.slip_energy = r.pod<double>();
   x.heat_energy = r.pod<double>();
   x.ledger = r.pod<EnergyLedger>();
+  if (x.step_end < x.step_begin) r.corrupt("a window ends before it begins");
   return x;
+}
+
+/// Refuses ids that are not a permutation of 0..N-1 matching index_of_id, and history records
+/// naming particles or walls that do not exist: they are used as indices later.
+void check_ids(Reader& r, const SimulationState& s, std::size_t walls) {
+  const ParticleStore& p = s.particles;
+  const std::size_t n = p.id.size();
+  std::vector<bool> seen(n, false);
+  for (std::size_t slot = 0; slot < n; ++slot) {
+    const std::uint32_t id = p.id[slot];
+    if (id >= n) r.corrupt("particle id " + std::to_string(id) + " out of range 0.." + std::to_string(n - 1));
+    if (seen[id]) r.corrupt("particle id " + std::to_string(id) + " appears twice");
+    seen[id] = true;
+    if (p.index_of_id[id] != slot) r.corrupt("index_of_id does not match the ids");
+  }
+  for (const PairHistoryRecord& x : s.pair_history)
+    if (x.id_a >= n || x.id_b >= n || x.id_a == x.id_b) r.corrupt("a contact history record names no valid pair");
+  for (const WallHistory& h : p.wall_history)
+    for (const WallHistorySlot& slot : h)
+      if (slot.key < -1 || (slot.key >= 0 && static_cast<std::size_t>(slot.key / 8) >= walls))
+        r.corrupt("a wall history slot names wall key " + std::to_string(slot.key));
+}
+
+void check_particles(Reader& r, const ParticleStore& p) {
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!p.position[k].allFinite() || !p.velocity[k].allFinite() || !p.omega[k].allFinite())
+      r.corrupt("particle slot " + std::to_string(k) + " has a non-finite position, velocity or spin");
+    if (!(p.radius[k] > 0.0) || !(p.mass[k] > 0.0) || !std::isfinite(p.radius[k]) || !std::isfinite(p.mass[k]) ||
+        !std::isfinite(p.inv_mass[k]) || !std::isfinite(p.inv_inertia[k]))
+      r.corrupt("particle slot " + std::to_string(k) + " has a radius or mass that is not positive and finite");
+  }
+}
+
+std::string read_whole_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(path + ": no checkpoint file there");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open checkpoint");
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::runtime_error(path + ": cannot read checkpoint");
+  return data;
 }
 
 }  // namespace
 
-std::uint64_t text_hash(const std::string& text) {
+std::uint64_t fnv1a64(const void* data, std::size_t size) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t k = 0; k < size; ++k) h = (h ^ p[k]) * 1099511628211ull;
   return h;
 }
 
+std::uint64_t text_hash(const std::string& text) { return fnv1a64(text.data(), text.size()); }
+
 void write_checkpoint(const std::string& path, const RunState& state) {
   Writer w;
-  w.bytes.insert(w.bytes.end(), kMagic, kMagic + sizeof kMagic);
+  w.bytes.append(kMagic, sizeof kMagic);
   w.pod(state.scene_hash);
   const SimulationState& s = state.simulation;
   const ParticleStore& p = s.particles;
@@ -196,96 +263,97 @@ void write_checkpoint(const std::string& path, const RunState& state) {
   w.pod(a.power);
   w.pod<std::uint64_t>(state.windows.size());
   for (const WindowResult& x : state.windows) write_window(w, x);
-
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(tmp + ": cannot write checkpoint: " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < w.bytes.size()) {
-    const ssize_t n = ::write(fd, w.bytes.data() + done, w.bytes.size() - done);
-    if (n <= 0) {
-      ::close(fd);
-      throw std::runtime_error(tmp + ": checkpoint write failed: " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(path + ": cannot rename the checkpoint into place: " + std::strerror(errno));
+  w.pod(fnv1a64(w.bytes.data(), w.bytes.size()));
+  write_file_atomically(path, w.bytes);
 }
 
-RunState read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open checkpoint");
-  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+RunState read_checkpoint(const std::string& path, const CheckpointShape& scene) {
+  const std::string data = read_whole_file(path);
   constexpr std::size_t kFamily = sizeof "PRESSDEM-CKPT-" - 1;  // the header without its version
   if (data.size() >= sizeof kMagic && std::memcmp(data.data(), kMagic, kFamily) == 0 &&
-      std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
-    throw std::runtime_error(path + ": checkpoint of another format (" +
-                             std::string(data.data(), strnlen(data.data(), sizeof kMagic)) + "; this build reads " +
-                             kMagic + "): continue it with the build that wrote it");
+      std::memcmp(data.data(), kMagic, sizeof kMagic) != 0) {
+    std::string found = data.substr(0, strnlen(data.data(), sizeof kMagic));
+    for (char& c : found)
+      if (c < 0x20 || c > 0x7e) c = '?';
+    throw std::runtime_error(path + ": checkpoint format " + found + ", this build reads " + kMagic +
+                             ": continue it with the build that wrote it");
+  }
   if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     throw std::runtime_error(path + ": not a pressdem checkpoint (bad header)");
-  Reader r(std::vector<char>(data.begin() + sizeof kMagic, data.end()), path);
+  if (data.size() < sizeof kMagic + kChecksumBytes) throw std::runtime_error(path + ": checkpoint is truncated");
+  const std::size_t body = data.size() - kChecksumBytes;
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + body, kChecksumBytes);
+  if (stored != fnv1a64(data.data(), body))
+    throw std::runtime_error(path + ": checkpoint is damaged or truncated (its checksum does not match its content)");
+
+  Reader r(data.data() + sizeof kMagic, body - sizeof kMagic, path);
   RunState state;
   state.scene_hash = r.pod<std::uint64_t>();
+  if (state.scene_hash != scene.scene_hash)
+    throw std::runtime_error(path + ": the checkpoint was written by a different scene text than " + scene.scene_file +
+                             " (restart needs the scene the run started from)");
   SimulationState& s = state.simulation;
   ParticleStore& p = s.particles;
-  p.position = r.vec3s<LargeArray<Vec3>>();
-  p.velocity = r.vec3s<LargeArray<Vec3>>();
-  p.omega = r.vec3s<LargeArray<Vec3>>();
-  p.force = r.vec3s<LargeArray<Vec3>>();
-  p.torque = r.vec3s<LargeArray<Vec3>>();
-  p.radius = r.pods<double, LargeArray<double>>();
-  p.mass = r.pods<double, LargeArray<double>>();
-  p.inv_mass = r.pods<double, LargeArray<double>>();
-  p.inv_inertia = r.pods<double, LargeArray<double>>();
-  p.id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>();
-  p.wall_history.resize(r.count());
+  const std::size_t n = scene.particles;
+  p.position = r.vec3s<LargeArray<Vec3>>("positions", n);
+  p.velocity = r.vec3s<LargeArray<Vec3>>("velocities", n);
+  p.omega = r.vec3s<LargeArray<Vec3>>("angular velocities", n);
+  p.force = r.vec3s<LargeArray<Vec3>>("forces", n);
+  p.torque = r.vec3s<LargeArray<Vec3>>("torques", n);
+  p.radius = r.pods<double, LargeArray<double>>("radii", n);
+  p.mass = r.pods<double, LargeArray<double>>("masses", n);
+  p.inv_mass = r.pods<double, LargeArray<double>>("inverse masses", n);
+  p.inv_inertia = r.pods<double, LargeArray<double>>("inverse inertias", n);
+  p.id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>("ids", n);
+  constexpr std::size_t kSlotBytes = sizeof(std::int32_t) + 3 * sizeof(double);
+  p.wall_history.resize(r.count(kWallSlots * kSlotBytes, "wall histories", n));
   for (WallHistory& h : p.wall_history)
     for (WallHistorySlot& slot : h) {
       slot.key = r.pod<std::int32_t>();
       slot.shear = r.vec3();
     }
-  p.index_of_id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>();
-  s.pair_history.resize(r.count());
+  p.index_of_id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>("index_of_id", n);
+  s.pair_history.resize(r.count(2 * sizeof(std::uint32_t) + 3 * sizeof(double), "contact histories"));
   for (PairHistoryRecord& x : s.pair_history) {
     x.id_a = r.pod<std::uint32_t>();
     x.id_b = r.pod<std::uint32_t>();
     x.shear = r.vec3();
   }
-  s.wall_motion.resize(r.count());
+  s.wall_motion.resize(r.count(8 * sizeof(double), "wall motions", scene.walls));
   for (RigidMotion& m : s.wall_motion) m = read_motion(r);
-  s.wall_work = r.pods<double>();
-  s.previous_wall_power = r.pods<double>();
+  s.wall_work = r.pods<double>("wall works", scene.walls);
+  s.previous_wall_power = r.pods<double>("wall powers", scene.walls);
   s.ledger = r.pod<EnergyLedger>();
   s.previous_damping_power_forward = r.pod<double>();
   s.previous_wall_dashpot_power = r.pod<double>();
   s.gravity_potential0 = r.pod<double>();
   s.step = r.pod<std::uint64_t>();
-  s.time = r.pod<double>();
-  s.region_start = r.pods<std::uint32_t>();
-  state.servos = r.pods<ServoState>();
-  state.has_measurements = r.pod<std::uint8_t>() != 0;
+  s.time = r.finite("the time");
+  s.region_start.resize(r.count(sizeof(std::uint32_t), "pair region borders"));
+  for (std::uint32_t& b : s.region_start) b = r.pod<std::uint32_t>();
+  state.servos = r.pods<ServoState>("servo states", scene.servos);
+  const auto has_measurements = r.pod<std::uint8_t>();
+  if (has_measurements > 1) r.corrupt("the measurement flag is neither 0 nor 1");
+  state.has_measurements = has_measurements != 0;
   WindowAccumulator& a = state.window;
   a.steps = r.pod<std::uint64_t>();
   a.step_begin = r.pod<std::uint64_t>();
   a.time_begin = r.pod<double>();
   a.slip_begin = r.pod<double>();
-  a.cover_force = r.pods<double>();
-  a.casing_force = r.pods<double>();
-  a.heat = r.pods<double>();
-  a.sector_force = r.pods<double>();
-  a.sector_heat = r.pods<double>();
+  a.cover_force = r.pods<double>("the window's cover forces", scene.covers);
+  a.casing_force = r.pods<double>("the window's casing forces", scene.bins);
+  a.heat = r.pods<double>("the window's heat", scene.bins);
+  a.sector_force = r.pods<double>("the window's sector forces", scene.sectors);
+  a.sector_heat = r.pods<double>("the window's sector heat", scene.sectors);
   a.torque = r.pod<double>();
   a.power = r.pod<double>();
-  state.windows.resize(r.count());
-  for (WindowResult& x : state.windows) x = read_window(r);
-  if (!r.at_end()) throw std::runtime_error(path + ": checkpoint has trailing data (corrupt or other version)");
-  const std::size_t n = p.position.size();
-  if (p.velocity.size() != n || p.id.size() != n || p.wall_history.size() != n || p.index_of_id.size() != n)
-    throw std::runtime_error(path + ": checkpoint is corrupt (particle arrays of different lengths)");
+  constexpr std::size_t kWindowMinBytes = 2 * 8 + 2 * 8 + 5 * 8 + 4 * 8 + sizeof(EnergyLedger);
+  state.windows.resize(r.count(kWindowMinBytes, "windows"));
+  for (WindowResult& x : state.windows) x = read_window(r, scene);
+  if (!r.at_end()) r.corrupt("data after the last window");
+  check_ids(r, s, scene.walls);
+  check_particles(r, p);
   return state;
 }
 

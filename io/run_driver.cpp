@@ -96,6 +96,23 @@ void write_window(ResultsFile& out, const WindowResult& w) {
   out.append_row("/window_energy", energy, "N m | W | J | J | J");
 }
 
+/// The array lengths a checkpoint of this scene has.
+CheckpointShape checkpoint_shape(const Scene& scene, const Simulation& sim, const ServoGroup& servos,
+                                 const MeasurementSettings& ms) {
+  CheckpointShape shape;
+  shape.scene_hash = text_hash(scene.text);
+  shape.scene_file = scene.file;
+  shape.particles = sim.particles().size();
+  shape.walls = sim.walls().size();
+  shape.servos = servos.servos.size();
+  shape.covers = ms.cover_walls.size();
+  shape.bins = static_cast<std::size_t>(ms.bins.count());
+  shape.casing_bins = ms.casing_pressure ? shape.bins : 0;
+  shape.heat_bins = ms.heat ? shape.bins : 0;
+  shape.sectors = ms.sector_area.size();
+  return shape;
+}
+
 }  // namespace
 
 std::string checkpoint_path(const std::string& folder) { return folder + "/checkpoint.bin"; }
@@ -130,12 +147,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   const std::uint64_t hash = text_hash(scene.text);
   std::unique_ptr<ResultsFile> out;
   if (!options.restart.empty()) {
-    const RunState state = read_checkpoint(options.restart);
-    if (state.scene_hash != hash)
-      throw std::runtime_error(options.restart + ": the checkpoint was written by a different scene text than " +
-                               scene.file + " (restart needs the scene the run started from)");
-    if (state.servos.size() != servos.servos.size())
-      throw std::runtime_error(options.restart + ": checkpoint servo count does not match the scene");
+    const RunState state = read_checkpoint(options.restart, checkpoint_shape(scene, sim, servos, ms));
     sim.restore_state(state.simulation);
     for (std::size_t k = 0; k < servos.servos.size(); ++k) servos.servos[k].restore(state.servos[k]);
     measurements.restore(state.window, state.windows);

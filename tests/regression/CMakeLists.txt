@@ -79,3 +79,7 @@ set_tests_properties(regression_bench_alternate PROPERTIES LABELS regression TIM
 add_test(NAME regression_bench_alternate_bad_rounds COMMAND ${alternate} 0 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} bed_throughput)
 set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS regression
   PASS_REGULAR_EXPRESSION "alternate.sh: ROUNDS must be a positive whole number, got '0'")
+
+# Damaged checkpoints (flipped bytes, truncations, the previous format, resealed inconsistent content)
+# are refused in status 1 with one line naming the file; none crashes the reader.
+pressdem_regression_test(regression_checkpoint_damage test_checkpoint_damage.py)

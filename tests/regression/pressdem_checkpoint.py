@@ -1,15 +1,17 @@
-"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-3) for the regression tests.
+"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-4) for the regression tests.
 
 read(path) gives a dict of named fields (numpy arrays or numbers) in file order, and under "_offsets" the
 byte range (start, length) of each array field, for tests that alter a checkpoint. The layout mirrors
-write_checkpoint(); read() raises FormatError when the file does not parse to its very end, so a change
-of the format shows up here as a clear failure rather than as a wrong comparison.
+write_checkpoint(); read() raises FormatError when the checksum (the last 8 bytes: FNV-1a 64 of all bytes
+before them) does not match or the file does not parse to its very end, so a change of the format shows
+up here as a clear failure rather than as a wrong comparison. with_checksum() re-seals altered bytes.
 """
 import struct
 
 import numpy as np
 
-MAGIC = b"PRESSDEM-CKPT-3\0"
+MAGIC = b"PRESSDEM-CKPT-4\0"
+CHECKSUM_BYTES = 8
 WALL_SLOTS = 6          # core/particle_store.hpp kWallSlots
 LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
 SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState
@@ -19,6 +21,20 @@ LEDGER_NAMES = ["kinetic_translation", "kinetic_rotation", "spring", "gravity_wo
 
 WALL_SLOT = np.dtype([("key", "<i4"), ("shear", "<f8", (3,))])  # written packed: 28 bytes a slot
 PAIR_RECORD = np.dtype([("id_a", "<u4"), ("id_b", "<u4"), ("shear", "<f8", (3,))])
+
+
+def fnv1a64(data):
+    """64-bit FNV-1a of bytes, as io/checkpoint.cpp fnv1a64()."""
+    h = 1469598103934665603
+    for b in data:
+        h = ((h ^ b) * 1099511628211) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def with_checksum(data):
+    """The checkpoint bytes `data` (checksum included) with the checksum recomputed over the rest."""
+    body = bytes(data[:-CHECKSUM_BYTES])
+    return body + struct.pack("<Q", fnv1a64(body))
 
 
 def altered(path, out_path, field, change):
@@ -31,7 +47,7 @@ def altered(path, out_path, field, change):
     assert new.nbytes == length, (field, new.nbytes, length)
     data[start:start + length] = new.tobytes()
     with open(out_path, "wb") as f:
-        f.write(bytes(data))
+        f.write(with_checksum(data))
 
 
 class FormatError(Exception):
@@ -79,6 +95,10 @@ def read(path):
         data = f.read()
     if data[:16] != MAGIC:
         raise FormatError(f"{path}: not a pressdem checkpoint (header {data[:16]!r})")
+    if len(data) < 16 + CHECKSUM_BYTES or struct.unpack("<Q", data[-CHECKSUM_BYTES:])[0] != fnv1a64(
+            data[:-CHECKSUM_BYTES]):
+        raise FormatError(f"{path}: checksum does not match")
+    data = data[:-CHECKSUM_BYTES]
     r = _Reader(data, path)
     r.take(16)
     c = {"scene_hash": r.u64()}
