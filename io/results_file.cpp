@@ -166,6 +166,27 @@ struct ResultsFile::State {
     check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set a string type's character set");
     write_attribute(object, object_path, name, type.get(), type.get(), value.c_str());
   }
+  /// 1-D array of null-terminated fixed-length UTF-8 strings, as long as the longest plus one.
+  void write_attribute(hid_t object, const std::string& object_path, const std::string& name,
+                       std::span<const std::string> values) const {
+    const std::string what = "attribute '" + name + "' of '" + object_path + "'";
+    std::size_t width = 1;
+    for (const std::string& v : values) width = std::max(width, v.size() + 1);
+    std::string packed(width * values.size(), '\0');
+    for (std::size_t k = 0; k < values.size(); ++k) packed.replace(k * width, values[k].size(), values[k]);
+    H5Id type = own(H5Tcopy(H5T_C_S1), H5Tclose, "create a string type");
+    check(H5Tset_size(type.get(), width), "size a string type");
+    check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "pad a string type");
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "set a string type's character set");
+    const htri_t present = H5Aexists(object, name.c_str());
+    check(present, "look up " + what);
+    if (present > 0) check(H5Adelete(object, name.c_str()), "replace " + what);
+    const hsize_t count = values.size();
+    H5Id space = own(H5Screate_simple(1, &count, nullptr), H5Sclose, "create the dataspace of " + what);
+    H5Id attr = own(H5Acreate2(object, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+                    "create " + what);
+    if (count > 0) check(H5Awrite(attr.get(), type.get(), packed.data()), "write " + what);
+  }
   template <class T>
   void write_attribute(hid_t object, const std::string& object_path, const std::string& name, T value) const {
     write_attribute(object, object_path, name, file_type<T>(), memory_type<T>(), &value);
@@ -512,13 +533,18 @@ void ResultsFile::end_row() {
 
 std::size_t ResultsFile::series_rows() const { return state().rows; }
 
-void ResultsFile::append_row(const std::string& path, std::span<const double> row, const std::string& unit) {
+void ResultsFile::append_row(const std::string& path, std::span<const double> row, const std::string& unit,
+                             std::span<const std::string> columns) {
   State& s = state();
   if (row.empty()) s.fail("empty row appended to '" + path + "'");
+  if (!columns.empty() && columns.size() != row.size())
+    s.fail(std::to_string(columns.size()) + " column names for rows of " + std::to_string(row.size()) + " in '" + path + "'");
   auto it = s.profiles.find(path);
   if (it == s.profiles.end()) {
     s.require_absolute(path);
-    Extendible<double> e = s.exists(path) ? s.open_extendible<double>(path) : s.create_extendible<double>(path, row.size(), unit);
+    const bool existed = s.exists(path);
+    Extendible<double> e = existed ? s.open_extendible<double>(path) : s.create_extendible<double>(path, row.size(), unit);
+    if (!existed && !columns.empty()) s.write_attribute(e.dataset.get(), path, "columns", columns);
     it = s.profiles.emplace(path, std::move(e)).first;
   }
   s.require_width(it->second, row.size());
@@ -567,6 +593,12 @@ void ResultsFile::write_attribute(const std::string& object, const std::string& 
 void ResultsFile::write_attribute(const std::string& object, const std::string& name, double value) {
   const State& s = state();
   s.write_attribute(s.attribute_owner(object, name).get(), object, name, value);
+}
+
+void ResultsFile::write_attribute(const std::string& object, const std::string& name,
+                                  std::span<const std::string> values) {
+  const State& s = state();
+  s.write_attribute(s.attribute_owner(object, name).get(), object, name, values);
 }
 
 void ResultsFile::write_int_attribute(const std::string& object, const std::string& name, std::int64_t value) {

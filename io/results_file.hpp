@@ -57,8 +57,10 @@ class ResultsFile {
   std::size_t series_rows() const;
 
   /// Appends one row to the 2-D dataset at path ([window, bin], unit attribute), creating it and its
-  /// groups on the first call. Every row of a dataset must have the same length.
-  void append_row(const std::string& path, std::span<const double> row, const std::string& unit);
+  /// groups on the first call, with the attribute `columns` (one name per column) when columns are
+  /// given. Every row of a dataset must have the same length.
+  void append_row(const std::string& path, std::span<const double> row, const std::string& unit,
+                  std::span<const std::string> columns = {});
   /// Appends one window to /windows/step_begin, step_end (int64) and time_begin, time_end (s).
   void append_window(std::int64_t step_begin, std::int64_t step_end, double time_begin, double time_end);
 
@@ -71,6 +73,8 @@ class ResultsFile {
     write_attribute(object, name, std::string(value));
   }
   void write_attribute(const std::string& object, const std::string& name, double value);
+  /// A 1-D array of fixed-length UTF-8 strings (h5py reads it as an array of bytes).
+  void write_attribute(const std::string& object, const std::string& name, std::span<const std::string> values);
   /// Integers are stored as int64.
   template <std::integral T>
   void write_attribute(const std::string& object, const std::string& name, T value) {

@@ -82,18 +82,40 @@ void record_row(ResultsFile& out, const Scene& scene, const Simulation& sim, con
   out.end_row();
 }
 
-void write_window(ResultsFile& out, const WindowResult& w) {
+/// Names of the columns of the per-window datasets (their attribute `columns`, docs/outputs.md).
+struct WindowColumns {
+  std::vector<std::string> covers, bins, sectors;
+  std::vector<std::string> energy{"shaft_torque", "shaft_power", "slip_energy", "heat_energy", "ledger_residual"};
+};
+
+WindowColumns window_columns(const Simulation& sim, const MeasurementSettings& ms) {
+  WindowColumns c;
+  for (int w : ms.cover_walls) c.covers.push_back(sim.walls()[w].name);
+  const std::vector<double> edges = ms.bins.edges();
+  char buf[96];
+  for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
+    std::snprintf(buf, sizeof buf, "bin %zu: z in [%.6g, %.6g] m", b, edges[b], edges[b + 1]);
+    c.bins.push_back(buf);
+  }
+  for (std::size_t k = 0; k < ms.sector_area.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "sector %zu: %zu to %zu deg from the thread's end", k, 60 * k, 60 * (k + 1));
+    c.sectors.push_back(buf);
+  }
+  return c;
+}
+
+void write_window(ResultsFile& out, const WindowResult& w, const WindowColumns& c) {
   out.append_window(static_cast<std::int64_t>(w.step_begin), static_cast<std::int64_t>(w.step_end), w.time_begin,
                     w.time_end);
-  if (!w.cover_pressure.empty()) out.append_row("/cover_pressure", w.cover_pressure, "Pa");
-  if (!w.casing_pressure.empty()) out.append_row("/casing_pressure", w.casing_pressure, "Pa");
-  if (!w.heat_rate.empty()) out.append_row("/heat_rate", w.heat_rate, "W");
+  if (!w.cover_pressure.empty()) out.append_row("/cover_pressure", w.cover_pressure, "Pa", c.covers);
+  if (!w.casing_pressure.empty()) out.append_row("/casing_pressure", w.casing_pressure, "Pa", c.bins);
+  if (!w.heat_rate.empty()) out.append_row("/heat_rate", w.heat_rate, "W", c.bins);
   if (!w.sector_pressure.empty()) {
-    out.append_row("/helicoid/pressure", w.sector_pressure, "Pa");
-    out.append_row("/helicoid/heat_flux", w.sector_heat_flux, "W/m^2");
+    out.append_row("/helicoid/pressure", w.sector_pressure, "Pa", c.sectors);
+    out.append_row("/helicoid/heat_flux", w.sector_heat_flux, "W/m^2", c.sectors);
   }
   const double energy[] = {w.shaft_torque, w.shaft_power, w.slip_energy, w.heat_energy, w.ledger.residual()};
-  out.append_row("/window_energy", energy, "N m | W | J | J | J");
+  out.append_row("/window_energy", energy, "N m | W | J | J | J", c.energy);
 }
 
 /// The array lengths a checkpoint of this scene has.
@@ -140,6 +162,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
     ms.sector_of = [&sim, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
   }
   PressMeasurements measurements(ms);
+  const WindowColumns columns = window_columns(sim, ms);
   if (scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);
 
   const std::string h5_path = folder + "/results.h5";
@@ -148,6 +171,13 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   std::unique_ptr<ResultsFile> out;
   if (!options.restart.empty()) {
     const RunState state = read_checkpoint(options.restart, checkpoint_shape(scene, sim, servos, ms));
+    if (state.simulation.step >= scene.steps) {
+      // Continuing a finished run would record its last row and window again: leave the folder as it is.
+      std::printf("pressdem: %s: the run already finished (step %llu of %llu); %s is left as it is\n",
+                  options.restart.c_str(), static_cast<unsigned long long>(state.simulation.step),
+                  static_cast<unsigned long long>(scene.steps), folder.c_str());
+      return 0;
+    }
     sim.restore_state(state.simulation);
     for (std::size_t k = 0; k < servos.servos.size(); ++k) servos.servos[k].restore(state.servos[k]);
     measurements.restore(state.window, state.windows);
@@ -198,7 +228,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
     }
     const std::uint64_t step = sim.step_count();
     if (scene.measure && measurements.after_step(sim)) {
-      write_window(*out, measurements.windows().back());
+      write_window(*out, measurements.windows().back(), columns);
       out->flush();
     }
     if (o.record_every && step % o.record_every == 0) record_row(*out, scene, sim, servos);
@@ -243,6 +273,8 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   summary.interrupted = g_signal != 0;
   write_summary_files(folder, scene, sim, summary);
   print_summary(stdout, scene, sim, summary);
+  if (!summary.no_window_reason.empty())
+    std::fprintf(stderr, "pressdem: warning: %s\n", summary.no_window_reason.c_str());
 
   if (status == 3) {
     std::fprintf(stderr, "pressdem: stopped by a stability guard: %s\n", guard_message.c_str());

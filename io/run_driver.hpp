@@ -32,6 +32,9 @@ struct RunSummary {
   std::vector<double> casing_pressure, casing_pressure_std, heat_rate, heat_rate_std;
   std::vector<double> sector_pressure, sector_pressure_std, sector_heat_flux, sector_heat_flux_std;
   int windows = 0;                     ///< windows in the summary interval
+  /// Why no figure averaged over windows exists ("" when windows > 0): the means above are then
+  /// absent (null in summary.json, nan in summary_row.csv), not zeros.
+  std::string no_window_reason;
   bool interrupted = false;            ///< stopped by a signal (a checkpoint was written)
 };
 

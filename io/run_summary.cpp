@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #ifndef PRESSDEM_SOURCE_DIR
 #define PRESSDEM_SOURCE_DIR "."
@@ -39,6 +40,38 @@ void profile(const std::vector<const WindowResult*>& ws, const std::vector<doubl
 
 int argmax(const std::vector<double>& v) {
   return v.empty() ? -1 : static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", t);
+  return buf;
+}
+
+/// Why the summary interval holds no closed window.
+std::string no_window_reason(const Scene& scene, const Simulation& sim, const PressMeasurements& m) {
+  const double to = std::min(scene.summary.to, sim.time());
+  std::string why = "no complete measurement window in the summary interval [" + seconds(scene.summary.from) +
+                    ", " + seconds(to) + "]: ";
+  if (m.windows().empty())
+    return why + "the run ended at step " + std::to_string(sim.step_count()) + " before its first window of " +
+           std::to_string(scene.measurements.window_steps) + " steps closed";
+  if (scene.summary.from > sim.time())
+    return why + "summary_from is after the end of the run (t = " + seconds(sim.time()) + ")";
+  return why + "none of the " + std::to_string(m.windows().size()) + " windows ends in it";
+}
+
+/// A JSON string literal of text.
+std::string json_string(const std::string& text) { return "\"" + text + "\""; }
+
+/// A figure that is absent when the summary has no window.
+template <class T>
+std::string figure(const RunSummary& s, T value, const char* absent) {
+  if (s.windows == 0) return absent;
+  std::ostringstream o;
+  o.precision(10);
+  o << value;
+  return o.str();
 }
 
 }  // namespace
@@ -79,6 +112,7 @@ RunSummary summarise(const Scene& scene, const Simulation& sim, const PressMeasu
   if (ph >= 0) s.peak_heat_z = 0.5 * (edges[ph] + edges[ph + 1]);
   s.peak_sector_pressure = argmax(s.sector_pressure);
   s.peak_sector_heat = argmax(s.sector_heat_flux);
+  if (ws.empty() && scene.measure) s.no_window_reason = no_window_reason(scene, sim, m);
   return s;
 }
 
@@ -91,20 +125,21 @@ void print_summary(std::FILE* f, const Scene& scene, const Simulation& sim, cons
   std::fprintf(f, "  wall time %.2f s on %d threads: %.4g particle-steps/s\n", s.wall_seconds, s.threads,
                s.particle_steps_per_second);
   std::fprintf(f, "  worst overlap (last step) %.3g of the smaller radius\n", sim.max_overlap_fraction());
-  for (std::size_t c = 0; c < s.cover_names.size(); ++c)
+  if (!s.no_window_reason.empty()) std::fprintf(f, "  %s\n", s.no_window_reason.c_str());
+  for (std::size_t c = 0; c < s.cover_names.size() && s.windows > 0; ++c)
     std::fprintf(f, "  cover %-14s mean pressure %.5g Pa (std over windows %.3g Pa) for t in [%g, %g] s\n",
                  s.cover_names[c].c_str(), s.cover_pressure_mean[c], s.cover_pressure_std[c], scene.summary.from,
                  std::min(scene.summary.to, sim.time()));
-  if (!scene.servos.empty())
+  if (!scene.servos.empty() && s.windows > 0)
     std::fprintf(f, "  servo error: largest window-mean deviation from target %.2f %%\n", 100.0 * s.servo_error);
-  if (scene.measure) {
+  if (scene.measure && s.windows > 0) {
     std::fprintf(f, "  shaft power %.4g W (mean over windows)\n", s.shaft_power);
     if (scene.measurements.casing_pressure)
       std::fprintf(f, "  casing pressure peaks in the bin centred at z = %.1f mm\n", 1e3 * s.peak_casing_pressure_z);
     if (scene.measurements.heat)
       std::fprintf(f, "  heat rate peaks in the segment centred at z = %.1f mm\n", 1e3 * s.peak_heat_z);
     if (s.peak_sector_pressure >= 0)
-      std::fprintf(f, "  helicoid: pressure peaks in sector %d, heat flux in sector %d (0 = next to the thread's end)\n",
+      std::fprintf(f, "  helicoid: pressure peaks in sector %d, heat flux in sector %d (sectors from 0, next to the thread's end)\n",
                    s.peak_sector_pressure, s.peak_sector_heat);
   }
   for (std::size_t w = 0; w < sim.walls().size(); ++w) {
@@ -127,16 +162,20 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
   }
   std::ofstream j(folder + "/summary.json");
   j.precision(10);
-  j << "{\n  \"scene\": \"" << scene.name << "\",\n  \"steps\": " << sim.step_count() << ",\n  \"time\": " << sim.time()
+  j << "{\n  \"scene\": " << json_string(scene.name) << ",\n  \"steps\": " << sim.step_count() << ",\n  \"time\": " << sim.time()
     << ",\n  \"particles\": " << sim.particles().size() << ",\n  \"wall_seconds\": " << s.wall_seconds
     << ",\n  \"threads\": " << s.threads << ",\n  \"particle_steps_per_second\": " << s.particle_steps_per_second
-    << ",\n  \"servo_error\": " << s.servo_error << ",\n  \"energy_residual\": " << s.energy_residual
-    << ",\n  \"shaft_power_W\": " << s.shaft_power << ",\n  \"peak_casing_pressure_z_m\": " << s.peak_casing_pressure_z
-    << ",\n  \"peak_heat_z_m\": " << s.peak_heat_z << ",\n  \"peak_sector_pressure\": " << s.peak_sector_pressure
-    << ",\n  \"peak_sector_heat\": " << s.peak_sector_heat << ",\n  \"covers\": {";
+    << ",\n  \"windows\": " << s.windows;
+  if (!s.no_window_reason.empty()) j << ",\n  \"no_window_reason\": " << json_string(s.no_window_reason);
+  j << ",\n  \"servo_error\": " << figure(s, s.servo_error, "null") << ",\n  \"energy_residual\": " << s.energy_residual
+    << ",\n  \"shaft_power_W\": " << figure(s, s.shaft_power, "null")
+    << ",\n  \"peak_casing_pressure_z_m\": " << figure(s, s.peak_casing_pressure_z, "null")
+    << ",\n  \"peak_heat_z_m\": " << figure(s, s.peak_heat_z, "null")
+    << ",\n  \"peak_sector_pressure\": " << figure(s, s.peak_sector_pressure, "null")
+    << ",\n  \"peak_sector_heat\": " << figure(s, s.peak_sector_heat, "null") << ",\n  \"covers\": {";
   for (std::size_t c = 0; c < s.cover_names.size(); ++c)
-    j << (c ? ", " : "") << "\"" << s.cover_names[c] << "\": {\"mean_Pa\": " << s.cover_pressure_mean[c]
-      << ", \"std_Pa\": " << s.cover_pressure_std[c] << "}";
+    j << (c ? ", " : "") << json_string(s.cover_names[c]) << ": {\"mean_Pa\": " << figure(s, s.cover_pressure_mean[c], "null")
+      << ", \"std_Pa\": " << figure(s, s.cover_pressure_std[c], "null") << "}";
   j << "}\n}\n";
 
   std::ofstream row(folder + "/summary_row.csv");
@@ -147,12 +186,14 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
   for (const std::string& name : s.cover_names) row << ",mean_cover_pressure_" << name << "_Pa,std_cover_pressure_" << name << "_Pa";
   row << "\n"
       << scene.name << "," << sim.step_count() << "," << sim.time() << "," << sim.particles().size() << ","
-      << s.wall_seconds << "," << s.threads << "," << s.particle_steps_per_second << "," << s.servo_error << ","
-      << s.energy_residual << "," << s.shaft_power << "," << s.peak_casing_pressure_z << "," << s.peak_heat_z << ","
-      << s.peak_sector_pressure << "," << s.peak_sector_heat << ","
-      << (s.cover_pressure_mean.empty() ? 0.0 : s.cover_pressure_mean.back()) << ","
-      << (s.cover_pressure_std.empty() ? 0.0 : s.cover_pressure_std.back());
-  for (std::size_t c = 0; c < s.cover_names.size(); ++c) row << "," << s.cover_pressure_mean[c] << "," << s.cover_pressure_std[c];
+      << s.wall_seconds << "," << s.threads << "," << s.particle_steps_per_second << "," << figure(s, s.servo_error, "nan")
+      << "," << s.energy_residual << "," << figure(s, s.shaft_power, "nan") << ","
+      << figure(s, s.peak_casing_pressure_z, "nan") << "," << figure(s, s.peak_heat_z, "nan") << ","
+      << figure(s, s.peak_sector_pressure, "nan") << "," << figure(s, s.peak_sector_heat, "nan") << ","
+      << (s.cover_pressure_mean.empty() ? "0" : figure(s, s.cover_pressure_mean.back(), "nan")) << ","
+      << (s.cover_pressure_std.empty() ? "0" : figure(s, s.cover_pressure_std.back(), "nan"));
+  for (std::size_t c = 0; c < s.cover_names.size(); ++c)
+    row << "," << figure(s, s.cover_pressure_mean[c], "nan") << "," << figure(s, s.cover_pressure_std[c], "nan");
   row << "\n";
 }
 

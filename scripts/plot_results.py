@@ -116,8 +116,8 @@ def axial_profile(h5, folder, written, path, file_name, quantity):
         x = 0.5 * (edges[:-1] + edges[1:]) * 1e3
         x_label = "axial position of the bin centre (mm)"
     else:
-        x = np.arange(1, len(mean) + 1)
-        x_label = "axial bin"
+        x = np.arange(len(mean))
+        x_label = "axial bin (from 0)"
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.fill_between(x, mean - std, mean + std, alpha=0.3, label="±1 std")
     ax.plot(x, mean, marker="o", label=f"mean over {rows.shape[0]} windows")
@@ -130,16 +130,24 @@ def axial_profile(h5, folder, written, path, file_name, quantity):
     return None
 
 
+# Sectors are numbered as in results.h5 (column k of /helicoid/*), summary.txt and docs/outputs.md.
+SECTOR_AXIS = "helicoid sector (0 = next to the thread's end)"
+
+
+def sector_numbers(count):
+    return np.arange(count)
+
+
 def sector_profile(h5, folder, written, path, file_name, quantity):
     windows = window_statistics(h5, path)
     if windows is None:
         return f"no {path}"
     rows, mean, std, unit = windows
-    sectors = np.arange(1, len(mean) + 1)
+    sectors = sector_numbers(len(mean))
     fig, ax = plt.subplots(figsize=(7, 4))
     ax.bar(sectors, mean, yerr=std, capsize=3, label=f"mean over {rows.shape[0]} windows, ±1 std")
     ax.set_xticks(sectors)
-    ax.set_xlabel("helicoid sector")
+    ax.set_xlabel(SECTOR_AXIS)
     ax.set_ylabel(f"{quantity} ({unit})")
     ax.set_title(f"{quantity.capitalize()} on the helicoid sectors")
     ax.legend()

@@ -54,6 +54,35 @@ missing = plot(os.path.join(sample, "no_such_folder"))
 if missing.returncode == 0 or "results.h5" not in missing.stderr:
     failures.append("a folder without results.h5 must fail naming it")
 
+
+def sector_axis(results):
+    """Tick labels and axis label of the sector figure plot_results.py draws for the results file."""
+    import importlib.util
+    import h5py
+    spec = importlib.util.spec_from_file_location("plot_results", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    drawn = {}
+
+    def keep(fig, folder, name, written):
+        ax = fig.axes[0]
+        drawn["ticks"] = [t.get_text() for t in ax.get_xticklabels()]
+        drawn["label"] = ax.get_xlabel()
+        module.plt.close(fig)
+
+    module.save = keep
+    with h5py.File(results, "r") as h5:
+        sectors = h5["helicoid/pressure"].shape[1]
+        module.sector_profile(h5, os.path.dirname(results), [], "/helicoid/pressure", "unused.png", "pressure")
+    return sectors, drawn
+
+
+# The sectors are numbered from 0 in the figure, as in the summary and docs/outputs.md.
+sectors, drawn = sector_axis(os.path.join(sample, "run", "results.h5"))
+if drawn.get("ticks") != [str(k) for k in range(sectors)] or "0 = next to the thread's end" not in drawn.get("label", ""):
+    failures.append(f"the sector figure numbers its {sectors} sectors {drawn.get('ticks')} "
+                    f"(label {drawn.get('label')!r}), expected 0..{sectors - 1} from the thread's end")
+
 for failure in failures:
     print(f"FAIL: {failure}")
 sys.exit(1 if failures else 0)

@@ -83,3 +83,7 @@ set_tests_properties(regression_bench_alternate_bad_rounds PROPERTIES LABELS reg
 # Damaged checkpoints (flipped bytes, truncations, the previous format, resealed inconsistent content)
 # are refused in status 1 with one line naming the file; none crashes the reader.
 pressdem_regression_test(regression_checkpoint_damage test_checkpoint_damage.py)
+
+# No made-up figures: a summary without windows says so (null/nan, a warning), a restart of a finished
+# run changes nothing, multi-column datasets name their columns, sectors are counted from 0.
+pressdem_regression_test(regression_honest_figures test_honest_figures.py)
