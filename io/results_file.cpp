@@ -1,9 +1,14 @@
 #include "io/results_file.hpp"
 
 #include <hdf5.h>
+#include <sys/statvfs.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <numeric>
@@ -20,6 +25,8 @@ namespace {
 /// Values per chunk of the extendible datasets (32 KiB of doubles); also the rows a dataset buffers
 /// before it writes them.
 constexpr hsize_t kChunkValues = 4096;
+/// Room (bytes) kept free for HDF5's metadata by every write (see State::require_room).
+constexpr std::uint64_t kMetadataRoom = 1 << 20;
 
 /// Owner of one HDF5 identifier, closed by its close function.
 class H5Id {
@@ -49,6 +56,32 @@ class H5Id {
   hid_t id_ = H5I_INVALID_HID;
   Closer closer_ = nullptr;
 };
+
+/// Turns off HDF5's printing of its error stack (failures become exceptions naming the file) and its
+/// clean-up at exit, which crashes on a file whose close failed (a full disk; HDF5 1.10). Every
+/// results file is closed by its ResultsFile, so the clean-up has nothing else to do.
+void silence_hdf5() {
+  static const bool silenced = H5dont_atexit() >= 0 && H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0;
+  (void)silenced;
+}
+
+/// The errno a failed HDF5 call left on its error stack (the file driver records "errno = N"), or 0.
+int hdf5_errno() {
+  int found = 0;
+  const H5E_walk2_t visit = [](unsigned, const H5E_error2_t* e, void* data) -> herr_t {
+    const char* at = e->desc ? std::strstr(e->desc, "errno = ") : nullptr;
+    if (!at) return 0;
+    *static_cast<int*>(data) = std::atoi(at + 8);
+    return 1;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, visit, &found);
+  return found;
+}
+
+/// Errors of the storage rather than of the file's content.
+bool storage_error(int error) {
+  return error == ENOSPC || error == EDQUOT || error == EFBIG || error == EIO || error == EROFS;
+}
 
 template <class T> hid_t memory_type();
 template <> hid_t memory_type<double>() { return H5T_NATIVE_DOUBLE; }
@@ -95,15 +128,25 @@ struct ResultsFile::State {
   std::optional<Windows> windows;
   std::vector<SnapshotInfo> snapshots;
 
+  mutable bool failed = false;  ///< an HDF5 call failed: close() then writes nothing more
+
   [[noreturn]] void fail(const std::string& what) const {
     throw std::runtime_error("results file '" + path + "': " + what);
   }
+  /// After a failed HDF5 call: "cannot write PATH: REASON" when the storage failed (a full disk),
+  /// else what failed, with the system's reason where HDF5 recorded one.
+  [[noreturn]] void hdf5_failed(const std::string& what) const {
+    failed = true;
+    const int error = hdf5_errno();
+    if (storage_error(error)) throw std::runtime_error("cannot write " + path + ": " + std::strerror(error));
+    fail("cannot " + what + (error != 0 ? std::string(": ") + std::strerror(error) : std::string()));
+  }
   H5Id own(hid_t id, H5Id::Closer closer, const std::string& what) const {
-    if (id < 0) fail("cannot " + what);
+    if (id < 0) hdf5_failed(what);
     return H5Id(id, closer);
   }
   void check(herr_t status, const std::string& what) const {
-    if (status < 0) fail("cannot " + what);
+    if (status < 0) hdf5_failed(what);
   }
   void require_absolute(const std::string& object) const {
     if (object.empty() || object.front() != '/' || (object.size() > 1 && object.back() == '/'))
@@ -288,7 +331,10 @@ struct ResultsFile::State {
   template <class T>
   void push(Extendible<T>& e, const T* row) const {
     e.pending.insert(e.pending.end(), row, row + e.values_per_row());
-    if (e.pending.size() >= e.chunk_rows * e.values_per_row()) write_pending(e);
+    if (e.pending.size() >= e.chunk_rows * e.values_per_row()) {
+      require_room(flush_bytes());
+      write_pending(e);
+    }
   }
 
   template <class T>
@@ -335,7 +381,38 @@ struct ResultsFile::State {
     }
   }
 
+  /// Bytes the next writes may put on disk: every buffered row twice over (a partly written chunk
+  /// is rewritten whole), two chunks per dataset and kMetadataRoom for HDF5's own structures.
+  std::uint64_t flush_bytes() const {
+    std::uint64_t bytes = kMetadataRoom, datasets = 0;
+    const auto add = [&](const auto& e) {
+      bytes += 2 * e.pending.size() * sizeof(e.pending.front());
+      ++datasets;
+    };
+    for (const auto& [name, x] : series) add(x.data);
+    for (const auto& [name, p] : profiles) add(p);
+    if (windows) {
+      add(windows->step_begin);
+      add(windows->step_end);
+      add(windows->time_begin);
+      add(windows->time_end);
+    }
+    return bytes + datasets * 2 * kChunkValues * sizeof(double);
+  }
+
+  /// Refuses to write when the disk holding the file has less than `bytes` free: HDF5 writes in place,
+  /// and a write that fails half-way through leaves a file that no longer opens.
+  void require_room(std::uint64_t bytes) const {
+    struct statvfs disk;
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    if (::statvfs(folder.empty() ? "." : folder.c_str(), &disk) != 0) return;  // no figure: let the writes tell
+    if (static_cast<std::uint64_t>(disk.f_bavail) * disk.f_frsize >= bytes) return;
+    failed = true;
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(ENOSPC));
+  }
+
   void flush() {
+    require_room(flush_bytes());
     write_buffers();
     check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flush");
   }
@@ -474,8 +551,10 @@ ResultsFile::State& ResultsFile::state() const {
 const std::string& ResultsFile::path() const { return path_; }
 
 ResultsFile ResultsFile::create(const std::string& path, const RunInfo& info) {
+  silence_hdf5();
   auto s = std::make_unique<State>();
   s->path = path;
+  s->require_room(kMetadataRoom + info.scene_text.size());
   H5Id fapl = s->file_access();
   s->file = s->own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose, "create the file");
   const hid_t root = s->file.get();
@@ -488,8 +567,10 @@ ResultsFile ResultsFile::create(const std::string& path, const RunInfo& info) {
 }
 
 ResultsFile ResultsFile::open_append(const std::string& path) {
+  silence_hdf5();
   auto s = std::make_unique<State>();
   s->path = path;
+  s->require_room(kMetadataRoom);
   H5Id fapl = s->file_access();
   s->file = s->own(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), H5Fclose, "open the file for appending");
   s->reopen_series();
@@ -567,6 +648,7 @@ void ResultsFile::append_window(std::int64_t step_begin, std::int64_t step_end, 
 
 void ResultsFile::write_array(const std::string& path, std::span<const double> values, const std::string& unit) {
   State& s = state();
+  s.require_room(s.flush_bytes() + values.size() * sizeof(double));
   s.require_absolute(path);
   if (!s.exists(path)) {
     s.write_fixed(s.file.get(), path, path.c_str(), {values.size()}, values.data(), unit);
@@ -618,6 +700,7 @@ SnapshotInfo ResultsFile::write_snapshot(std::int64_t step, double time, const P
     slot[k] = particles.index_of_id[k];
     if (slot[k] >= n || particles.id[slot[k]] != k) s.fail(which + ": particle ids are not 0..N-1");
   }
+  s.require_room(s.flush_bytes() + 2 * n * (9 * sizeof(double) + sizeof(double) + sizeof(std::uint32_t)));
   char group_path[32];
   std::snprintf(group_path, sizeof group_path, "/snapshots/%06zu", s.snapshots.size());
   const std::string g = group_path;
@@ -659,6 +742,7 @@ hsize_t rows_up_to(const std::vector<T>& steps, std::int64_t step) {
 
 void ResultsFile::truncate_after(std::int64_t step) {
   State& s = state();
+  s.require_room(s.flush_bytes());
   s.write_buffers();
   if (!s.series.empty()) {
     const auto steps = s.series.find("step");
@@ -686,9 +770,16 @@ void ResultsFile::truncate_after(std::int64_t step) {
 
 void ResultsFile::flush() { state().flush(); }
 
+void ResultsFile::abandon() noexcept {
+  if (!s_) return;
+  s_->failed = true;
+  close_reporting();
+}
+
 void ResultsFile::close() {
   if (!s_) return;
   const std::unique_ptr<State> s = std::move(s_);
+  if (s->failed) return;  // the file and its datasets close as s goes; errors there are not news
   s->flush();
   s->series.clear();
   s->profiles.clear();

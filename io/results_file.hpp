@@ -26,7 +26,8 @@ struct RunInfo {
 
 /// Writer of one results file. Time series and per-window rows are buffered in memory and written
 /// a chunk at a time; flush() puts everything complete on disk. Every failure throws
-/// std::runtime_error naming the file and the HDF5 object. Not thread safe.
+/// std::runtime_error naming the file and the HDF5 object, or "cannot write PATH: REASON" when the
+/// storage failed (a full disk); HDF5 prints nothing itself. Not thread safe.
 class ResultsFile {
  public:
   /// Creates path (replacing an existing file) and writes the run metadata.
@@ -92,8 +93,12 @@ class ResultsFile {
   /// Writes the buffered rows and H5Fflush-es: a process killed after it returns leaves a readable
   /// file holding everything appended before (values staged for an open row are not part of it).
   void flush();
-  /// flush(), then closes the file; the object cannot be used afterwards.
+  /// flush(), then closes the file; the object cannot be used afterwards. After a failed HDF5 call
+  /// it only closes (the failure was reported by the call that threw).
   void close();
+  /// Closes without writing the rows buffered since the last flush, quietly: for a run that stops
+  /// on an error, whose file keeps what the last flush put on disk.
+  void abandon() noexcept;
   const std::string& path() const;
 
  private:

@@ -7,10 +7,11 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
+#include <exception>
 #include <memory>
 #include <sstream>
 
+#include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/progress.hpp"
 #include "io/results_file.hpp"
@@ -143,10 +144,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   namespace fs = std::filesystem;
   const std::string folder = options.output.empty() ? scene.output.directory : options.output;
   fs::create_directories(folder);
-  {
-    std::ofstream copy(folder + "/scene.yaml");
-    copy << scene.text;
-  }
+  write_file_atomically(folder + "/scene.yaml", scene.text);
 
   Simulation sim(scene.config, scene.particles, scene.walls);
   ServoGroup servos;
@@ -169,6 +167,14 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   const std::string xdmf_path = folder + "/particles.xdmf";
   const std::uint64_t hash = text_hash(scene.text);
   std::unique_ptr<ResultsFile> out;
+  // A run that stops on an error (a full disk) closes results.h5 quietly: the error says it once.
+  struct AbandonOnError {
+    std::unique_ptr<ResultsFile>& file;
+    int exceptions = std::uncaught_exceptions();
+    ~AbandonOnError() {
+      if (std::uncaught_exceptions() > exceptions && file) file->abandon();
+    }
+  } abandon_on_error{out};
   if (!options.restart.empty()) {
     const RunState state = read_checkpoint(options.restart, checkpoint_shape(scene, sim, servos, ms));
     if (state.simulation.step >= scene.steps) {

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
 
 #ifndef PRESSDEM_SOURCE_DIR
 #define PRESSDEM_SOURCE_DIR "."
@@ -156,11 +158,17 @@ void print_summary(std::FILE* f, const Scene& scene, const Simulation& sim, cons
 }
 
 void write_summary_files(const std::string& folder, const Scene& scene, const Simulation& sim, const RunSummary& s) {
-  if (std::FILE* f = std::fopen((folder + "/summary.txt").c_str(), "w")) {
-    print_summary(f, scene, sim, s);
-    std::fclose(f);
-  }
-  std::ofstream j(folder + "/summary.json");
+  char* text = nullptr;
+  std::size_t length = 0;
+  std::FILE* memory = open_memstream(&text, &length);
+  if (!memory) throw std::runtime_error("cannot write " + folder + "/summary.txt: out of memory");
+  print_summary(memory, scene, sim, s);
+  std::fclose(memory);
+  const std::string summary_text(text, length);
+  std::free(text);
+  write_file_atomically(folder + "/summary.txt", summary_text);
+
+  std::ostringstream j;
   j.precision(10);
   j << "{\n  \"scene\": " << json_string(scene.name) << ",\n  \"steps\": " << sim.step_count() << ",\n  \"time\": " << sim.time()
     << ",\n  \"particles\": " << sim.particles().size() << ",\n  \"wall_seconds\": " << s.wall_seconds
@@ -177,8 +185,9 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
     j << (c ? ", " : "") << json_string(s.cover_names[c]) << ": {\"mean_Pa\": " << figure(s, s.cover_pressure_mean[c], "null")
       << ", \"std_Pa\": " << figure(s, s.cover_pressure_std[c], "null") << "}";
   j << "}\n}\n";
+  write_file_atomically(folder + "/summary.json", j.str());
 
-  std::ofstream row(folder + "/summary_row.csv");
+  std::ostringstream row;
   row.precision(10);
   row << "scene,steps,time_s,particles,wall_seconds,threads,particle_steps_per_second,servo_error,energy_residual,"
          "shaft_power_W,peak_casing_pressure_z_m,peak_heat_z_m,peak_sector_pressure,peak_sector_heat,"
@@ -195,6 +204,7 @@ void write_summary_files(const std::string& folder, const Scene& scene, const Si
   for (std::size_t c = 0; c < s.cover_names.size(); ++c)
     row << "," << figure(s, s.cover_pressure_mean[c], "nan") << "," << figure(s, s.cover_pressure_std[c], "nan");
   row << "\n";
+  write_file_atomically(folder + "/summary_row.csv", row.str());
 }
 
 void draw_plots(const std::string& folder) {

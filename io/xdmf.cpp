@@ -1,11 +1,9 @@
 #include "io/xdmf.hpp"
 
 #include <charconv>
-#include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
-#include <system_error>
+
+#include "io/atomic_file.hpp"
 
 namespace pressdem {
 namespace {
@@ -80,17 +78,7 @@ std::string document(const std::string& h5_file_name, const std::vector<Snapshot
 
 void write_xdmf(const std::string& xdmf_path, const std::string& h5_file_name,
                 const std::vector<SnapshotInfo>& snapshots) {
-  const std::string tmp = xdmf_path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("XDMF file '" + tmp + "': cannot open for writing");
-    out << document(h5_file_name, snapshots);
-    out.close();
-    if (!out) throw std::runtime_error("XDMF file '" + tmp + "': write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, xdmf_path, ec);
-  if (ec) throw std::runtime_error("XDMF file '" + xdmf_path + "': cannot rename '" + tmp + "' over it: " + ec.message());
+  write_file_atomically(xdmf_path, document(h5_file_name, snapshots));
 }
 
 }  // namespace pressdem

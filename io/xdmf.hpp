@@ -21,7 +21,7 @@ struct SnapshotInfo {
 /// h5_file_name is how the XDMF file names the HDF5 file, relative to the XDMF file's folder
 /// (normally "results.h5"). The text goes to xdmf_path + ".tmp", which is then renamed over
 /// xdmf_path, so a reader never sees half a file. Flush the results file first: every dataset named
-/// here must be on disk. Throws std::runtime_error naming the file on any failure.
+/// here must be on disk. Throws std::runtime_error "cannot write PATH: REASON" on any failure.
 void write_xdmf(const std::string& xdmf_path, const std::string& h5_file_name,
                 const std::vector<SnapshotInfo>& snapshots);
 

@@ -14,11 +14,18 @@ target_link_libraries(checkpoint_spy PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(checkpoint_spy PRIVATE -fno-sanitize=all)
 target_link_options(checkpoint_spy PRIVATE -fno-sanitize=all)
 
+# LD_PRELOAD helper: a disk that is full after N bytes written under a folder (full_disk_shim.c).
+add_library(full_disk_shim SHARED full_disk_shim.c)
+target_link_libraries(full_disk_shim PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(full_disk_shim PRIVATE -fno-sanitize=all)
+target_link_options(full_disk_shim PRIVATE -fno-sanitize=all)
+
 # `cmake --build build --target regression_tests` builds what these tests need.
-add_custom_target(regression_tests DEPENDS pressdem checkpoint_spy)
+add_custom_target(regression_tests DEPENDS pressdem checkpoint_spy full_disk_shim)
 
 set(here ${CMAKE_CURRENT_SOURCE_DIR})
-set(common --pressdem $<TARGET_FILE:pressdem> --source ${CMAKE_SOURCE_DIR} --spy $<TARGET_FILE:checkpoint_spy>)
+set(common --pressdem $<TARGET_FILE:pressdem> --source ${CMAKE_SOURCE_DIR} --spy $<TARGET_FILE:checkpoint_spy>
+           --full-disk $<TARGET_FILE:full_disk_shim>)
 set(reference ${CMAKE_CURRENT_BINARY_DIR}/reference_long)
 
 ## pressdem_regression_test(NAME SCRIPT [ARGS...] [LABELS ...])
@@ -87,3 +94,8 @@ pressdem_regression_test(regression_checkpoint_damage test_checkpoint_damage.py)
 # No made-up figures: a summary without windows says so (null/nan, a warning), a restart of a finished
 # run changes nothing, multi-column datasets name their columns, sectors are counted from 0.
 pressdem_regression_test(regression_honest_figures test_honest_figures.py)
+
+# A full disk at any moment: one line "cannot write FILE: No space left on device", status 1, no
+# signal, no .tmp left, the previous checkpoint kept and results.h5 still readable (full_disk_shim;
+# a small tmpfs where mount is allowed).
+pressdem_regression_test(regression_full_disk test_full_disk.py)

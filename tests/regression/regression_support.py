@@ -39,6 +39,7 @@ class Test:
         p.add_argument("--pressdem", required=True, help="the pressdem binary")
         p.add_argument("--source", default=os.path.dirname(os.path.dirname(HERE)), help="repository root")
         p.add_argument("--spy", default="", help="libcheckpoint_spy.so (LD_PRELOAD helper)")
+        p.add_argument("--full-disk", default="", help="libfull_disk_shim.so (LD_PRELOAD helper)")
         p.add_argument("--threads", type=int, default=1)
         p.add_argument("--keep", action="store_true", help="keep the work folder")
         for args, kwargs in extra_args or []:
