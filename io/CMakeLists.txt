@@ -10,7 +10,9 @@ add_library(pressdem_io STATIC
   scene_walls.cpp
   sweep.cpp
   yaml_map.cpp
+  hdf5_support.cpp
   results_file.cpp
+  results_file_restart.cpp
   xdmf.cpp
 )
 target_include_directories(pressdem_io PUBLIC ${CMAKE_SOURCE_DIR})
