@@ -4,7 +4,8 @@ set(PRESSDEM_IO_TEST_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 pressdem_add_test(io_results_file SOURCES results_file_test.cpp LABELS io LIBS pressdem_io)
 pressdem_add_test(io_xdmf SOURCES xdmf_test.cpp LABELS io LIBS pressdem_io)
 pressdem_add_test(io_sample_run SOURCES sample_run.cpp LABELS io LIBS pressdem_io)
-set_tests_properties(io_results_file io_xdmf io_sample_run PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
+pressdem_add_test(io_checkpoint SOURCES checkpoint_test.cpp LABELS io LIBS pressdem_io)
+set_tests_properties(io_results_file io_xdmf io_sample_run io_checkpoint PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
 set_tests_properties(io_sample_run PROPERTIES FIXTURES_SETUP io_sample_run)
 
 # Debian's interpreter first: python3-matplotlib and python3-h5py (scripts/setup.sh) belong to it.
