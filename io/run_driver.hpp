@@ -38,7 +38,9 @@ struct RunSummary {
   bool interrupted = false;            ///< stopped by a signal (a checkpoint was written)
 };
 
-/// Returns the process exit status: 0 done, 3 stopped by a stability guard, 130/143 on signals.
+/// Returns the process exit status: 0 done (also for a restart from the checkpoint of a finished
+/// run, which changes nothing), 3 stopped by a stability guard, 130/143 on signals. Throws
+/// std::runtime_error on a failed write ("cannot write FILE: REASON") or an unusable checkpoint.
 int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary = nullptr);
 
 /// Path of the checkpoint a run keeps in its results folder.
