@@ -1,4 +1,5 @@
 add_library(pressdem_io STATIC
+  atomic_file.cpp
   checkpoint.cpp
   child_process.cpp
   folder_lock.cpp
@@ -12,7 +13,9 @@ add_library(pressdem_io STATIC
   sweep.cpp
   text_escape.cpp
   yaml_map.cpp
+  hdf5_support.cpp
   results_file.cpp
+  results_file_restart.cpp
   xdmf.cpp
 )
 target_include_directories(pressdem_io PUBLIC ${CMAKE_SOURCE_DIR})

@@ -59,11 +59,12 @@ FolderLock::FolderLock(const std::string& folder) : path_(folder + "/run.lock") 
     std::fprintf(stderr, "pressdem: note: %s was left by process %s, which no longer holds it (it ended "
                  "without removing it): taken over\n", path_.c_str(), previous.c_str());
   const std::string pid = std::to_string(::getpid()) + "\n";
+  errno = 0;
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    const int error = errno;
+    const int error = errno != 0 ? errno : ENOSPC;  // a short write sets no errno: the disk took part of it
     ::unlink(path_.c_str());
     ::close(fd_);
-    throw std::runtime_error(path_ + ": cannot write the results folder's lock: " + std::strerror(error));
+    throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(error));
   }
 }
 

@@ -26,7 +26,8 @@ struct RunInfo {
 
 /// Writer of one results file. Time series and per-window rows are buffered in memory and written
 /// a chunk at a time; flush() puts everything complete on disk. Every failure throws
-/// std::runtime_error naming the file and the HDF5 object. Not thread safe.
+/// std::runtime_error naming the file and the HDF5 object, or "cannot write PATH: REASON" when the
+/// storage failed (a full disk); HDF5 prints nothing itself. Not thread safe.
 class ResultsFile {
  public:
   /// Creates path (replacing an existing file) and writes the run metadata.
@@ -57,8 +58,10 @@ class ResultsFile {
   std::size_t series_rows() const;
 
   /// Appends one row to the 2-D dataset at path ([window, bin], unit attribute), creating it and its
-  /// groups on the first call. Every row of a dataset must have the same length.
-  void append_row(const std::string& path, std::span<const double> row, const std::string& unit);
+  /// groups on the first call, with the attribute `columns` (one name per column) when columns are
+  /// given. Every row of a dataset must have the same length.
+  void append_row(const std::string& path, std::span<const double> row, const std::string& unit,
+                  std::span<const std::string> columns = {});
   /// Appends one window to /windows/step_begin, step_end (int64) and time_begin, time_end (s).
   void append_window(std::int64_t step_begin, std::int64_t step_end, double time_begin, double time_end);
 
@@ -71,6 +74,8 @@ class ResultsFile {
     write_attribute(object, name, std::string(value));
   }
   void write_attribute(const std::string& object, const std::string& name, double value);
+  /// A 1-D array of fixed-length UTF-8 strings (h5py reads it as an array of bytes).
+  void write_attribute(const std::string& object, const std::string& name, std::span<const std::string> values);
   /// Integers are stored as int64.
   template <std::integral T>
   void write_attribute(const std::string& object, const std::string& name, T value) {
@@ -88,8 +93,12 @@ class ResultsFile {
   /// Writes the buffered rows and H5Fflush-es: a process killed after it returns leaves a readable
   /// file holding everything appended before (values staged for an open row are not part of it).
   void flush();
-  /// flush(), then closes the file; the object cannot be used afterwards.
+  /// flush(), then closes the file; the object cannot be used afterwards. After a failed HDF5 call
+  /// it only closes (the failure was reported by the call that threw).
   void close();
+  /// Closes without writing the rows buffered since the last flush, quietly: for a run that stops
+  /// on an error, whose file keeps what the last flush put on disk.
+  void abandon() noexcept;
   const std::string& path() const;
 
  private:

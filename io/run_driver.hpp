@@ -32,10 +32,15 @@ struct RunSummary {
   std::vector<double> casing_pressure, casing_pressure_std, heat_rate, heat_rate_std;
   std::vector<double> sector_pressure, sector_pressure_std, sector_heat_flux, sector_heat_flux_std;
   int windows = 0;                     ///< windows in the summary interval
+  /// Why no figure averaged over windows exists ("" when windows > 0): the means above are then
+  /// absent (null in summary.json, nan in summary_row.csv), not zeros.
+  std::string no_window_reason;
   bool interrupted = false;            ///< stopped by a signal (a checkpoint was written)
 };
 
-/// Returns the process exit status: 0 done, 3 stopped by a stability guard, 130/143 on signals.
+/// Returns the process exit status: 0 done (also for a restart from the checkpoint of a finished
+/// run, which changes nothing), 3 stopped by a stability guard, 130/143 on signals. Throws
+/// std::runtime_error on a failed write ("cannot write FILE: REASON") or an unusable checkpoint.
 int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary = nullptr);
 
 /// Path of the checkpoint a run keeps in its results folder.
