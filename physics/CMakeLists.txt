@@ -1,9 +1,21 @@
 add_library(pressdem_physics STATIC
+  contact_history.cpp
   fill.cpp
   helicoid_sectors.cpp
+  integrator_drift.cpp
+  integrator_finish.cpp
+  ledger_terms.cpp
+  neighbour_upkeep.cpp
+  pair_contacts.cpp
+  pair_records.cpp
   press_measurements.cpp
   servo_controller.cpp
   simulation.cpp
+  simulation_state.cpp
+  stability_guards.cpp
+  step_schedule.cpp
+  wall_contacts.cpp
+  work_split.cpp
 )
 target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(pressdem_physics PUBLIC pressdem_geometry pressdem_core)

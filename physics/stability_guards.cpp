@@ -1,0 +1,79 @@
+#include "physics/stability_guards.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "physics/engine_state.hpp"
+
+namespace pressdem {
+
+namespace {
+
+std::string format_vec(const Vec3& x) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", x.x(), x.y(), x.z());
+  return buf;
+}
+
+/// Throws GuardTripped (action stop) or warns once (action warn) with the step, the time, dt and a
+/// suggested dt.
+void trip(EngineState& engine, const std::string& what) {
+  std::ostringstream msg;
+  msg << "step " << engine.step << " (t = " << engine.time << " s): " << what << "; dt = " << engine.config.dt << " s";
+  if (std::isfinite(engine.critical_dt))
+    msg << ", dt_crit = " << engine.critical_dt << " s, suggested dt <= " << std::min(0.2 * engine.critical_dt, 0.5 * engine.config.dt)
+        << " s";
+  else
+    msg << ", suggested dt <= " << 0.5 * engine.config.dt << " s";
+  if (engine.config.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
+  if (!engine.warned) std::fprintf(stderr, "warning: %s\n", msg.str().c_str());
+  engine.warned = true;
+}
+
+}  // namespace
+
+void check_guards(EngineState& engine) {
+  const auto& p = engine.particles;
+  if (engine.nonfinite_id != UINT32_MAX) {
+    const std::uint32_t i = p.index_of_id[engine.nonfinite_id];
+    trip(engine, "non-finite state of particle " + std::to_string(engine.nonfinite_id) + " at " + format_vec(p.position[i]) +
+         ", velocity " + format_vec(p.velocity[i]));
+  }
+  const GuardConfig& g = engine.config.guards;
+  if (engine.max_overlap.fraction > g.max_overlap_fraction) {
+    const Vec3 xa = p.position[p.index_of_id[engine.max_overlap.a]];
+    std::string other = engine.max_overlap.wall >= 0 ? "wall '" + engine.walls[engine.max_overlap.wall].name + "'"
+                                               : "particle " + std::to_string(engine.max_overlap.b) + " at " +
+                                                     format_vec(p.position[p.index_of_id[engine.max_overlap.b]]);
+    char frac[64];
+    std::snprintf(frac, sizeof frac, "%.3g", engine.max_overlap.fraction);
+    trip(engine, "overlap " + std::string(frac) + " of the smaller radius between particle " +
+         std::to_string(engine.max_overlap.a) + " at " + format_vec(xa) + " and " + other +
+         " exceeds guards.max_overlap_fraction = " + std::to_string(g.max_overlap_fraction));
+  }
+  // The time-centred mechanical energy (without gravity's uniform acceleration, which no step
+  // size destabilises) is positive definite while every contact mode obeys omega dt < 2; a
+  // negative value means the step is above the stability limit.
+  if (engine.guard_kinetic + engine.ledger.spring < -1e-9 * engine.ledger.scale) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.4g J", engine.ledger.mechanical());
+    std::snprintf(buf, sizeof buf, "%.4g J", engine.guard_kinetic + engine.ledger.spring);
+    trip(engine, "time-centred mechanical energy went negative (" + std::string(buf) +
+         "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
+  }
+  // The yardstick has a floor, the energy of one contact at 1 % overlap, so that the onset error
+  // of the first contact in a scene at rest (energy scale near zero) does not trip the guard.
+  const double floor = 0.5 * std::max(engine.config.particle_contact.kn, engine.config.wall_contact.kn) *
+                       std::pow(0.01 * engine.min_radius, 2);
+  if (std::abs(engine.ledger.residual()) > g.max_energy_residual * std::max(engine.ledger.scale, floor)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", engine.ledger.residual(),
+                  engine.ledger.relative_residual(), engine.ledger.scale);
+    trip(engine, std::string(buf) + ", above guards.max_energy_residual = " + std::to_string(g.max_energy_residual));
+  }
+}
+
+}  // namespace pressdem
