@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench/bed_scene.hpp"
+#include "physics/pair_batch.hpp"
 
 namespace {
 

@@ -13,9 +13,10 @@ namespace pressdem {
 void maintain_neighbours(EngineState& engine) {
   double wall_moved = 0.0;
   for (std::size_t k = 0; k < engine.walls.size(); ++k)
-    wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(engine.wall_pose_at_build[k], engine.walls[k].motion,
-                                                                      engine.walls[k].spin_radius()));
-  const bool resort = engine.config.resort_every_steps > 0 && engine.step > 0 && engine.step % engine.config.resort_every_steps == 0;
+    wall_moved = std::max(wall_moved, RigidMotion::displacement_bound(engine.wall_pose_at_build[k],
+                                                                      engine.walls[k].motion, engine.walls[k].spin_radius()));
+  const int every = engine.config.resort_every_steps;
+  const bool resort = every > 0 && engine.step > 0 && engine.step % every == 0;
   if (!engine.neighbours.moved_too_far(engine.largest_move2, wall_moved) && !resort) return;
   double ball_moved = std::sqrt(engine.largest_move2);
   if (resort) {

@@ -58,7 +58,8 @@ PairArrays pair_arrays(EngineState& engine) noexcept {
 /// time otherwise or unless small: the particle count fits an int32 (the AVX-512 gathers' ball
 /// indices; entry indices travel as 32-bit lanes, any uint32 value).
 template <bool Viscous>
-std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small, PairBatch& batch) {
+std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small,
+                            PairBatch& batch) {
   const auto [x, v, w, radius, mass, id, force, torque, row, partner, shear, touching, record_of, terms,
               dashpot_force, dashpot_torque, record_dashpot_force, record_dashpot_torque] = pair_arrays(engine);
   // A pair found apart that touched before has its history and record cleared.

@@ -24,8 +24,8 @@ void trip(EngineState& engine, const std::string& what) {
   std::ostringstream msg;
   msg << "step " << engine.step << " (t = " << engine.time << " s): " << what << "; dt = " << engine.config.dt << " s";
   if (std::isfinite(engine.critical_dt))
-    msg << ", dt_crit = " << engine.critical_dt << " s, suggested dt <= " << std::min(0.2 * engine.critical_dt, 0.5 * engine.config.dt)
-        << " s";
+    msg << ", dt_crit = " << engine.critical_dt << " s, suggested dt <= "
+        << std::min(0.2 * engine.critical_dt, 0.5 * engine.config.dt) << " s";
   else
     msg << ", suggested dt <= " << 0.5 * engine.config.dt << " s";
   if (engine.config.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
@@ -37,41 +37,42 @@ void trip(EngineState& engine, const std::string& what) {
 
 void check_guards(EngineState& engine) {
   const auto& p = engine.particles;
+  const EnergyLedger& ledger = engine.ledger;
   if (engine.nonfinite_id != UINT32_MAX) {
     const std::uint32_t i = p.index_of_id[engine.nonfinite_id];
-    trip(engine, "non-finite state of particle " + std::to_string(engine.nonfinite_id) + " at " + format_vec(p.position[i]) +
-         ", velocity " + format_vec(p.velocity[i]));
+    trip(engine, "non-finite state of particle " + std::to_string(engine.nonfinite_id) + " at " +
+                     format_vec(p.position[i]) + ", velocity " + format_vec(p.velocity[i]));
   }
   const GuardConfig& g = engine.config.guards;
-  if (engine.max_overlap.fraction > g.max_overlap_fraction) {
-    const Vec3 xa = p.position[p.index_of_id[engine.max_overlap.a]];
-    std::string other = engine.max_overlap.wall >= 0 ? "wall '" + engine.walls[engine.max_overlap.wall].name + "'"
-                                               : "particle " + std::to_string(engine.max_overlap.b) + " at " +
-                                                     format_vec(p.position[p.index_of_id[engine.max_overlap.b]]);
+  if (const OverlapRecord& worst = engine.max_overlap; worst.fraction > g.max_overlap_fraction) {
+    const Vec3 xa = p.position[p.index_of_id[worst.a]];
+    std::string other = worst.wall >= 0 ? "wall '" + engine.walls[worst.wall].name + "'"
+                                        : "particle " + std::to_string(worst.b) + " at " +
+                                              format_vec(p.position[p.index_of_id[worst.b]]);
     char frac[64];
-    std::snprintf(frac, sizeof frac, "%.3g", engine.max_overlap.fraction);
+    std::snprintf(frac, sizeof frac, "%.3g", worst.fraction);
     trip(engine, "overlap " + std::string(frac) + " of the smaller radius between particle " +
-         std::to_string(engine.max_overlap.a) + " at " + format_vec(xa) + " and " + other +
-         " exceeds guards.max_overlap_fraction = " + std::to_string(g.max_overlap_fraction));
+                     std::to_string(worst.a) + " at " + format_vec(xa) + " and " + other +
+                     " exceeds guards.max_overlap_fraction = " + std::to_string(g.max_overlap_fraction));
   }
   // The time-centred mechanical energy (without gravity's uniform acceleration, which no step
   // size destabilises) is positive definite while every contact mode obeys omega dt < 2; a
   // negative value means the step is above the stability limit.
-  if (engine.guard_kinetic + engine.ledger.spring < -1e-9 * engine.ledger.scale) {
+  if (engine.guard_kinetic + ledger.spring < -1e-9 * ledger.scale) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%.4g J", engine.ledger.mechanical());
-    std::snprintf(buf, sizeof buf, "%.4g J", engine.guard_kinetic + engine.ledger.spring);
+    std::snprintf(buf, sizeof buf, "%.4g J", engine.guard_kinetic + ledger.spring);
     trip(engine, "time-centred mechanical energy went negative (" + std::string(buf) +
-         "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
+                     "): a contact mode oscillates faster than the time step can follow (dt above the stability "
+                     "limit)");
   }
   // The yardstick has a floor, the energy of one contact at 1 % overlap, so that the onset error
   // of the first contact in a scene at rest (energy scale near zero) does not trip the guard.
   const double floor = 0.5 * std::max(engine.config.particle_contact.kn, engine.config.wall_contact.kn) *
                        std::pow(0.01 * engine.min_radius, 2);
-  if (std::abs(engine.ledger.residual()) > g.max_energy_residual * std::max(engine.ledger.scale, floor)) {
+  if (std::abs(ledger.residual()) > g.max_energy_residual * std::max(ledger.scale, floor)) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", engine.ledger.residual(),
-                  engine.ledger.relative_residual(), engine.ledger.scale);
+    std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", ledger.residual(),
+                  ledger.relative_residual(), ledger.scale);
     trip(engine, std::string(buf) + ", above guards.max_energy_residual = " + std::to_string(g.max_energy_residual));
   }
 }

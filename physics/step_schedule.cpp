@@ -55,7 +55,8 @@ void compute_forces_and_finish(EngineState& engine, bool kick) {
   {
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
-    const std::size_t own_first = engine.split.share_first_block(t, team), own_end = engine.split.share_first_block(t + 1, team);
+    const std::size_t own_first = engine.split.share_first_block(t, team);
+    const std::size_t own_end = engine.split.share_first_block(t + 1, team);
     for (std::size_t b = own_first; b < own_end; ++b) {
       wall_contacts_of_block(engine, b);
       engine.wall_done.mark_done(b, round);

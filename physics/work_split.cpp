@@ -40,7 +40,8 @@ void cut_blocks(EngineState& engine) {
   engine.split.block_start.assign(1, 0);
   engine.split.region_first_block.assign(kPairRegions + 1, 0);
   for (std::size_t r = 0; r < kPairRegions; ++r) {
-    even_pieces(engine.split.region_start[r], engine.split.region_start[r + 1], kBlock, kAlign, engine.split.block_start);
+    even_pieces(engine.split.region_start[r], engine.split.region_start[r + 1], kBlock, kAlign,
+                engine.split.block_start);
     engine.split.region_first_block[r + 1] = static_cast<std::uint32_t>(engine.split.block_start.size() - 1);
   }
 }
