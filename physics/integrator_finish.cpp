@@ -25,7 +25,7 @@ void finish_balls(EngineState& engine, std::size_t begin, std::size_t end, Block
   const double quarter_dt2 = 0.25 * dt * dt;
   const double g2 = engine.config.gravity.squaredNorm();
   const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(engine.particles);
-  const std::uint32_t* const record = engine.cross_record_offset.data();
+  const std::uint32_t* const record = engine.records.offset.data();
   const double* const dashpot_f = Model == Damping::viscous ? engine.dashpot_force.front().data() : nullptr;
   const double* const dashpot_t = Model == Damping::viscous ? engine.dashpot_torque.front().data() : nullptr;
   double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0, gravity_correction = 0;

@@ -29,7 +29,7 @@ void maintain_neighbours(EngineState& engine) {
 
 void after_list_build(EngineState& engine, double ball_moved, bool split) {
   freeze_wall_poses(engine);
-  engine.broad_phase.update(engine.particles, engine.walls, engine.poses, engine.wall_pose_at_build,
+  engine.broad_phase.update(engine.particles, engine.walls, engine.wall_contacts.poses, engine.wall_pose_at_build,
                             engine.neighbours.skin(), ball_moved);
   if (split) split_work(engine);
   list_wall_balls(engine);

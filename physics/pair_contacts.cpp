@@ -46,8 +46,8 @@ PairArrays pair_arrays(EngineState& engine) noexcept {
   auto& nl = engine.neighbours;
   return {p.position.data(), p.velocity.data(), p.omega.data(), p.radius.data(), p.mass.data(), p.id.data(),
           p.force.data(),    p.torque.data(),   nl.row.data(),   nl.partner.data(), nl.shear.data(),
-          nl.touching.data(), engine.entry_record.data(), engine.pair_terms.data(), engine.dashpot_force.data(),
-          engine.dashpot_torque.data(), engine.pair_dashpot_force.data(), engine.pair_dashpot_torque.data()};
+          nl.touching.data(), engine.records.of_entry.data(), engine.records.terms.data(), engine.dashpot_force.data(),
+          engine.dashpot_torque.data(), engine.records.dashpot_force.data(), engine.records.dashpot_torque.data()};
 }
 
 /// The pair filter: appends the list entries from `first` on that touch to batch (entry, row,
@@ -299,8 +299,8 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
 
 void pair_contacts_of_region(EngineState& engine, std::size_t r) {
   const bool observed = engine.initialised && engine.observer != nullptr;
-  PairBatch& batch = engine.pair_batches[omp_get_thread_num()];
-  BlockSums& s = engine.pair_sums[r];
+  PairBatch& batch = engine.pair_contacts.batches[omp_get_thread_num()];
+  BlockSums& s = engine.pair_contacts.sums[r];
   if (engine.config.particle_contact.viscous_ratio > 0.0) {
     if (observed) compute_pair_region<true, true>(engine, r, batch, s);
     else compute_pair_region<true, false>(engine, r, batch, s);
@@ -311,7 +311,7 @@ void pair_contacts_of_region(EngineState& engine, std::size_t r) {
 }
 
 void reduce_pair_contacts(EngineState& engine) {
-  const std::vector<BlockSums>& sums = engine.pair_sums;
+  const std::vector<BlockSums>& sums = engine.pair_contacts.sums;
   engine.pair_spring_energy = 0.0;
   for (std::size_t b = 0; b < kPairRegions; ++b) {
     engine.pair_spring_energy += sums[b].spring;

@@ -90,9 +90,9 @@ void Simulation::step() {
   lap(engine.phase_times.neighbours);
   compute_forces_and_finish(engine, true);
   // The pair contacts until the last region is done (the finish of blocks alongside them included).
-  engine.phase_times.wall_contacts += engine.walls_done_at - t0;
-  engine.phase_times.pair_contacts += engine.pairs_done_at - engine.walls_done_at;
-  t0 = engine.pairs_done_at;
+  engine.phase_times.wall_contacts += engine.hand_over.walls_done_at - t0;
+  engine.phase_times.pair_contacts += engine.hand_over.pairs_done_at - engine.hand_over.walls_done_at;
+  t0 = engine.hand_over.pairs_done_at;
 
   close_step_ledger(engine);
   ++engine.step;
@@ -124,14 +124,14 @@ void Simulation::set_controller(WallController* controller) noexcept { engine_->
 std::size_t Simulation::memory_bytes() const noexcept {
   const EngineState& engine = *engine_;
   auto held = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return engine.particles.memory_bytes() + engine.neighbours.memory_bytes() + held(engine.pair_terms) +
-         held(engine.pair_batches) + held(engine.wall_batches) + held(engine.pair_dashpot_force) +
-         held(engine.pair_dashpot_torque) + held(engine.dashpot_force) + held(engine.dashpot_torque) +
-         held(engine.broad_phase.candidates) + held(engine.broad_phase.clearance) + held(engine.wall_balls) +
-         held(engine.wall_ball_start) + held(engine.cross_record_offset) + held(engine.entry_record) +
-         held(engine.cross_balls) + held(engine.cross_ball_start) + held(engine.block_regions) +
-         held(engine.split.block_start) + held(engine.wall_sums) + held(engine.pair_sums) + held(engine.finish_sums) +
-         held(engine.block_loads);
+  return engine.particles.memory_bytes() + engine.neighbours.memory_bytes() + held(engine.records.terms) +
+         held(engine.pair_contacts.batches) + held(engine.wall_contacts.batches) + held(engine.records.dashpot_force) +
+         held(engine.records.dashpot_torque) + held(engine.dashpot_force) + held(engine.dashpot_torque) +
+         held(engine.broad_phase.candidates) + held(engine.broad_phase.clearance) + held(engine.wall_contacts.balls) +
+         held(engine.wall_contacts.ball_start) + held(engine.records.offset) + held(engine.records.of_entry) +
+         held(engine.records.balls) + held(engine.records.ball_start) + held(engine.records.block_regions) +
+         held(engine.split.block_start) + held(engine.wall_contacts.sums) + held(engine.pair_contacts.sums) + held(engine.finish_sums) +
+         held(engine.wall_contacts.block_loads);
 }
 
 SimulationState Simulation::save_state() const { return pressdem::save_state(*engine_); }

@@ -9,30 +9,30 @@
 namespace pressdem {
 
 void freeze_wall_poses(EngineState& engine) {
-  engine.poses.clear();
-  for (const Wall& w : engine.walls) engine.poses.push_back(w.motion.frozen());
+  engine.wall_contacts.poses.clear();
+  for (const Wall& w : engine.walls) engine.wall_contacts.poses.push_back(w.motion.frozen());
 }
 
 void list_wall_balls(EngineState& engine) {
   const std::size_t blocks = engine.split.block_count();
-  engine.wall_balls.clear();
-  engine.wall_ball_start.assign(blocks + 1, 0);
+  engine.wall_contacts.balls.clear();
+  engine.wall_contacts.ball_start.assign(blocks + 1, 0);
   for (std::size_t b = 0; b < blocks; ++b) {
     for (std::size_t i = engine.split.block_start[b]; i < engine.split.block_start[b + 1]; ++i)
-      if (engine.broad_phase.candidates[i]) engine.wall_balls.push_back(static_cast<std::uint32_t>(i));
-    engine.wall_ball_start[b + 1] = static_cast<std::uint32_t>(engine.wall_balls.size());
+      if (engine.broad_phase.candidates[i]) engine.wall_contacts.balls.push_back(static_cast<std::uint32_t>(i));
+    engine.wall_contacts.ball_start[b + 1] = static_cast<std::uint32_t>(engine.wall_contacts.balls.size());
   }
 }
 
 void prepare_wall_contacts(EngineState& engine) {
   const std::size_t blocks = engine.split.block_count();
-  engine.wall_sums.assign(blocks, BlockSums{});
-  engine.block_loads.assign(blocks * engine.walls.size(), WallLoad{});
+  engine.wall_contacts.sums.assign(blocks, BlockSums{});
+  engine.wall_contacts.block_loads.assign(blocks * engine.walls.size(), WallLoad{});
   // Lanes: the wall blocks', then the pair regions' (both may report at once).
   if (engine.initialised && engine.observer) engine.observer->begin_step(static_cast<int>(blocks + kPairRegions));
   freeze_wall_poses(engine);
-  if (engine.wall_batches.size() < static_cast<std::size_t>(omp_get_max_threads()))
-    engine.wall_batches.resize(omp_get_max_threads());
+  if (engine.wall_contacts.batches.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    engine.wall_contacts.batches.resize(omp_get_max_threads());
 }
 
 void wall_contacts_of_block(EngineState& engine, std::size_t b) {
@@ -45,8 +45,8 @@ void wall_contacts_of_block(EngineState& engine, std::size_t b) {
   ContactObserver* const observer = engine.initialised ? engine.observer : nullptr;
   const int lane = static_cast<int>(b);
   BlockSums s;
-  WallLoad* block_loads = engine.block_loads.data() + b * nw;
-  WallBatch& batch = engine.wall_batches[omp_get_thread_num()];
+  WallLoad* block_loads = engine.wall_contacts.block_loads.data() + b * nw;
+  WallBatch& batch = engine.wall_contacts.batches[omp_get_thread_num()];
   // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
   // left at zero), the walls' loads and the block's sums.
   auto book = [&] {
@@ -65,7 +65,7 @@ void wall_contacts_of_block(EngineState& engine, std::size_t b) {
       p.torque[i] += (-arm * nrm).cross(force);
       WallLoad& load = block_loads[w];
       load.force -= force;
-      load.torque += (point - engine.poses[w].offset).cross(-force);
+      load.torque += (point - engine.wall_contacts.poses[w].offset).cross(-force);
       load.normal_force += batch.normal_force[k];
       load.power += force.dot(wall_velocity);
       ++load.contacts;
@@ -92,16 +92,16 @@ void wall_contacts_of_block(EngineState& engine, std::size_t b) {
   // A few balls ahead, their wall histories (three cache lines each) and motion are requested:
   // the balls near walls lie scattered through the storage order.
   constexpr std::uint32_t kAhead = 8;
-  for (std::uint32_t c = engine.wall_ball_start[b]; c < engine.wall_ball_start[b + 1]; ++c) {
-    if (c + kAhead < engine.wall_ball_start[b + 1]) {
-      const std::uint32_t next = engine.wall_balls[c + kAhead];
+  for (std::uint32_t c = engine.wall_contacts.ball_start[b]; c < engine.wall_contacts.ball_start[b + 1]; ++c) {
+    if (c + kAhead < engine.wall_contacts.ball_start[b + 1]) {
+      const std::uint32_t next = engine.wall_contacts.balls[c + kAhead];
       const char* const slots = reinterpret_cast<const char*>(p.wall_history[next].data());
       for (std::size_t line = 0; line < sizeof(WallHistory); line += 64) __builtin_prefetch(slots + line);
       __builtin_prefetch(p.position[next].data());
       __builtin_prefetch(p.velocity[next].data());
       __builtin_prefetch(p.omega[next].data());
     }
-    const std::uint32_t i = engine.wall_balls[c];
+    const std::uint32_t i = engine.wall_contacts.balls[c];
     std::uint32_t mask = engine.broad_phase.candidates[i];
     WallHistory& history = p.wall_history[i];
     unsigned touched = 0;
@@ -109,7 +109,7 @@ void wall_contacts_of_block(EngineState& engine, std::size_t b) {
     while (mask) {
       const int w = std::countr_zero(mask);
       mask &= mask - 1;
-      const FrozenPose& pose = engine.poses[w];
+      const FrozenPose& pose = engine.wall_contacts.poses[w];
       engine.walls[w].query(pose, p.position[i], r, [&](const SurfacePoint& sp) {
         const double overlap = r - sp.distance;
         const std::int32_t key = w * 8 + sp.feature;
@@ -143,14 +143,14 @@ void wall_contacts_of_block(EngineState& engine, std::size_t b) {
       }
   }
   book();
-  engine.wall_sums[b] = s;
+  engine.wall_contacts.sums[b] = s;
 }
 
 void reduce_wall_contacts(EngineState& engine) {
   const std::size_t blocks = engine.split.block_count();
   const std::size_t nw = engine.walls.size();
-  const std::vector<BlockSums>& sums = engine.wall_sums;
-  const std::vector<WallLoad>& loads = engine.block_loads;
+  const std::vector<BlockSums>& sums = engine.wall_contacts.sums;
+  const std::vector<WallLoad>& loads = engine.wall_contacts.block_loads;
   for (WallLoad& l : engine.wall_loads) {
     const double work = l.work;
     l = WallLoad{};

@@ -4,14 +4,32 @@
 /// (physics/wall_batch.hpp), and the contacts are booked onto the balls, the wall histories, the
 /// walls' loads and the block's sums. A loop over balls writes only that ball's force and history.
 #include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/large_page_allocator.hpp"
+#include "geometry/rigid_motion.hpp"
+#include "physics/block_sums.hpp"
+#include "physics/wall_batch.hpp"
+#include "physics/wall_load.hpp"
 
 namespace pressdem {
 
 struct EngineState;
 
+/// The wall contacts' lists and scratch.
+struct WallContactData {
+  std::vector<FrozenPose> poses;          ///< wall poses of the current step
+  LargeArray<std::uint32_t> balls;        ///< the particles with wall candidates, ascending
+  std::vector<std::uint32_t> ball_start;  ///< per reduction block: its first entry in balls
+  std::vector<BlockSums> sums;            ///< per reduction block
+  std::vector<WallLoad> block_loads;      ///< per reduction block and wall [b * walls + w]
+  std::vector<WallBatch> batches;         ///< one batch of wall contacts per thread
+};
+
 /// Fills poses with the walls' current poses.
 void freeze_wall_poses(EngineState& engine);
-/// wall_balls and wall_ball_start from the wall candidates and the blocks.
+/// balls and ball_start from the wall candidates and the blocks.
 void list_wall_balls(EngineState& engine);
 /// Scratch sizes, the sums' zeroes and the wall poses, before the parallel region.
 void prepare_wall_contacts(EngineState& engine);

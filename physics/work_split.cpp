@@ -32,11 +32,11 @@ void cut_blocks(EngineState& engine) {
   // At most one block per kBlock particles and one more per region: reserved, so that a re-sort with
   // more blocks than before allocates nothing in the step loop.
   const std::size_t most = engine.particles.size() / kBlock + kPairRegions + 1;
-  for (auto* v : {&engine.split.block_start, &engine.wall_ball_start, &engine.cross_ball_start}) v->reserve(most);
-  for (auto* v : {&engine.wall_sums, &engine.finish_sums}) v->reserve(most);
+  for (auto* v : {&engine.split.block_start, &engine.wall_contacts.ball_start, &engine.records.ball_start}) v->reserve(most);
+  for (auto* v : {&engine.wall_contacts.sums, &engine.finish_sums}) v->reserve(most);
   engine.position_sums.reserve(most);
-  engine.block_regions.reserve(most);
-  engine.block_loads.reserve(most * engine.walls.size());
+  engine.records.block_regions.reserve(most);
+  engine.wall_contacts.block_loads.reserve(most * engine.walls.size());
   engine.split.block_start.assign(1, 0);
   engine.split.region_first_block.assign(kPairRegions + 1, 0);
   for (std::size_t r = 0; r < kPairRegions; ++r) {
