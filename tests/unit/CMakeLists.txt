@@ -63,6 +63,15 @@ foreach(isa icelake-server haswell)
   set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
 endforeach()
 
+## The facade's header keeps the engine's state, SIMD kernels and per-thread scratch private to
+## physics/: physics/simulation.hpp compiles on its own and includes none of their headers (-H lists
+## every header it includes).
+add_test(NAME unit_simulation_header_private
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=native -I${CMAKE_SOURCE_DIR}
+          ${pressdem_eigen_dirs} -x c++ ${CMAKE_SOURCE_DIR}/physics/simulation.hpp)
+set_tests_properties(unit_simulation_header_private PROPERTIES LABELS unit
+  FAIL_REGULAR_EXPRESSION "physics/(engine_state|pair_batch|wall_batch|four_lanes|flat_components|step_schedule)\\.hpp")
+
 pressdem_add_test(unit_affine_queue
   SOURCES test_affine_queue.cpp
   LABELS unit
