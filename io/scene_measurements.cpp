@@ -1,9 +1,16 @@
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "io/scene_sections.hpp"
 
 namespace pressdem {
+
+namespace {
+/// Largest window (steps), as window_steps allows; and most axial bins (each window writes every bin).
+constexpr double kMaxWindowSteps = 1e15;
+constexpr double kMaxAxialBins = 10000;
+}  // namespace
 
 int wall_index(const Scene& scene, YamlMap& m, const std::string& key, const std::string& name) {
   std::vector<std::string> names;
@@ -40,9 +47,17 @@ void read_measurements(YamlMap m, Scene& scene) {
     if (revolution_omega == 0.0)
       m.fail("window_revolutions", describe_node(m.node("window_revolutions")),
              "measurements.shaft naming a turning wall (a revolution needs an angular velocity)");
-    s.window_steps = static_cast<std::uint64_t>(std::llround(revs * 2.0 * std::numbers::pi / revolution_omega / dt));
+    const double steps = std::round(revs * 2.0 * std::numbers::pi / revolution_omega / dt);  // in double
+    if (!(steps >= 1.0 && steps <= kMaxWindowSteps)) {
+      std::ostringstream e;
+      e << "a window of 1 to " << kMaxWindowSteps << " steps, as measurements.window_steps (one revolution at "
+        << revolution_omega << " rad/s is " << 2.0 * std::numbers::pi / revolution_omega / dt
+        << " steps of " << dt << " s); this one is " << steps << " steps";
+      m.fail("window_revolutions", describe_node(m.node("window_revolutions")), e.str());
+    }
+    s.window_steps = static_cast<std::uint64_t>(steps);
   } else {
-    s.window_steps = static_cast<std::uint64_t>(m.integer("window_steps", 20000, Range{1, 1e15}));
+    s.window_steps = static_cast<std::uint64_t>(m.integer("window_steps", 20000, Range{1, kMaxWindowSteps}));
   }
   s.bins.width = m.number("bin_width", 0.025, Range::positive());
   const std::vector<double> range = m.numbers("z_range", std::vector<double>{}, {});
@@ -63,6 +78,14 @@ void read_measurements(YamlMap m, Scene& scene) {
     s.bins.z_max = range[1];
   } else if (s.casing_wall < 0) {
     m.fail("z_range", "nothing", "[z_min, z_max] (m) when no casing is measured");
+  }
+  const double bins = std::ceil((s.bins.z_max - s.bins.z_min) / s.bins.width - 1e-9);  // as AxialBins::count()
+  if (!(bins <= kMaxAxialBins)) {
+    std::ostringstream e;
+    e << "a bin width (m) that makes at most " << kMaxAxialBins << " bins over [" << s.bins.z_min << ", "
+      << s.bins.z_max << "] m (at least " << (s.bins.z_max - s.bins.z_min) / kMaxAxialBins << " m); this one makes "
+      << bins << " bins";
+    m.fail("bin_width", describe_node(m.node("bin_width")), e.str());
   }
   s.heat = m.boolean("heat", false);
   const YAML::Node covers = m.node("covers");

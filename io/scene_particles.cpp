@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "io/scene_sections.hpp"
 #include "physics/fill.hpp"
@@ -7,6 +8,9 @@
 namespace pressdem {
 
 namespace {
+
+/// Most helices of a structured fill (one per ball spacing along a pitch).
+constexpr double kMaxHelixPhases = 1e6;
 
 AnnulusRegion read_region(YamlMap& m) {
   AnnulusRegion r;
@@ -76,6 +80,13 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
         fill.helix_z_min = helix[0];
         fill.helix_z_max = helix[1];
         fill.pitch = f.number("pitch", std::nullopt, Range::positive());
+        const double spacing = 2 * fill.radius + (fill.gap > 0 ? fill.gap : 0.02 * fill.radius);
+        if (!(fill.pitch / spacing <= kMaxHelixPhases)) {  // phases = floor(pitch / spacing), physics/fill.cpp
+          std::ostringstream e;
+          e << "a pitch (m) of at most " << kMaxHelixPhases << " ball spacings (" << kMaxHelixPhases * spacing
+            << " m for radius " << fill.radius << " m): one helix per spacing fills a pitch";
+          f.fail("pitch", describe_node(f.node("pitch")), e.str());
+        }
       } else {
         f.node("pitch");
       }

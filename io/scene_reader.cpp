@@ -104,6 +104,11 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (!std::isfinite(scene.config.dt))
       t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]),
              "time.dt in seconds: this scene has no contacts to derive dt_crit from");
+    if (!(scene.config.dt > 0.0)) {
+      std::ostringstream s;
+      s << "a time step > 0 s (dt_crit = " << scene.dt_critical << " s: material.normal_stiffness or density out of scale)";
+      t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]), s.str());
+    }
   }
   if (t.has("steps") && t.has("duration"))
     t.fail("steps", "both steps and duration", "only one of time.steps or time.duration (s)");
@@ -112,7 +117,14 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     t.node("duration");
   } else {
     const double duration = t.number("duration", std::nullopt, Range::non_negative());
-    scene.steps = static_cast<std::uint64_t>(std::llround(duration / scene.config.dt));
+    const double steps = std::round(duration / scene.config.dt);  // in double: no integer overflow
+    if (!(steps <= kMaxInteger)) {
+      std::ostringstream s;
+      s << "a run of at most " << kMaxInteger << " steps, as time.steps (" << kMaxInteger * scene.config.dt
+        << " s at dt = " << scene.config.dt << " s); this one is " << steps << " steps";
+      t.fail("duration", describe_node(root["time"]["duration"]), s.str());
+    }
+    scene.steps = static_cast<std::uint64_t>(steps);
   }
   t.finish();
 

@@ -1,7 +1,10 @@
 #include "io/yaml_map.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -14,9 +17,10 @@ bool Range::contains(double v) const {
   return true;
 }
 
-std::string Range::describe() const {
+std::string Range::describe() const { return "a number" + bounds(); }
+
+std::string Range::bounds() const {
   std::ostringstream s;
-  s << "a number";
   const bool lo = std::isfinite(min), hi = std::isfinite(max);
   if (lo && hi)
     s << " in " << (min_open ? "(" : "[") << min << ", " << max << (max_open ? ")" : "]");
@@ -103,33 +107,57 @@ YAML::Node YamlMap::value(const std::string& key) {
 YAML::Node YamlMap::node(const std::string& key) { return value(key); }
 
 namespace {
-bool parse_plain(const std::string& text, double& out) {
-  try {
-    std::size_t used = 0;
-    out = std::stod(text, &used);
-    return used == text.size();
-  } catch (const std::exception&) {
-    return false;
-  }
+
+/// What a scalar holds: a finite number, no number at all, or a number that is not finite (inf,
+/// nan, YAML's .inf and .nan, or a value beyond the range of a double such as 1e400).
+enum class Parsed { finite, not_a_number, not_finite };
+
+bool is_yaml_special(const std::string& text) {
+  static const char* const words[] = {".inf", "+.inf", "-.inf", ".Inf", "+.Inf", "-.Inf", ".INF", "+.INF",
+                                      "-.INF", ".nan", ".NaN", ".NAN"};
+  return std::find(std::begin(words), std::end(words), text) != std::end(words);
+}
+
+Parsed parse_plain(const std::string& text, double& out) {
+  if (is_yaml_special(text)) return Parsed::not_finite;
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return Parsed::not_a_number;
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return Parsed::not_a_number;
+  if (!std::isfinite(out)) return Parsed::not_finite;  // inf, nan, and overflow (strtod gives HUGE_VAL)
+  if (errno == ERANGE) return Parsed::not_a_number;   // underflow below the smallest normal double
+  return Parsed::finite;
 }
 
 /// A number, or a multiple of pi written as pi, 2*pi, pi/2, 3*pi/4, -pi/2.
-bool parse_double(const std::string& text, double& out) {
-  if (parse_plain(text, out)) return true;
+Parsed parse_double(const std::string& text, double& out) {
+  const Parsed plain = parse_plain(text, out);
+  if (plain != Parsed::not_a_number) return plain;
   const std::size_t at = text.find("pi");
-  if (at == std::string::npos) return false;
+  if (at == std::string::npos) return Parsed::not_a_number;
   double factor = 1.0, divisor = 1.0;
   std::string head = text.substr(0, at), tail = text.substr(at + 2);
   if (head == "-") factor = -1.0;
   else if (!head.empty()) {
-    if (head.back() != '*' || !parse_plain(head.substr(0, head.size() - 1), factor)) return false;
+    if (head.back() != '*') return Parsed::not_a_number;
+    const Parsed p = parse_plain(head.substr(0, head.size() - 1), factor);
+    if (p != Parsed::finite) return p;
   }
   if (!tail.empty()) {
-    if (tail.front() != '/' || !parse_plain(tail.substr(1), divisor) || divisor == 0.0) return false;
+    if (tail.front() != '/') return Parsed::not_a_number;
+    const Parsed p = parse_plain(tail.substr(1), divisor);
+    if (p != Parsed::finite) return p;
+    if (divisor == 0.0) return Parsed::not_finite;
   }
   out = factor * 3.14159265358979323846 / divisor;
-  return true;
+  return std::isfinite(out) ? Parsed::finite : Parsed::not_finite;
 }
+
+Parsed parse_node(const YAML::Node& v, double& out) {
+  return v.IsScalar() ? parse_double(v.Scalar(), out) : Parsed::not_a_number;
+}
+
 }  // namespace
 
 double YamlMap::number(const std::string& key, std::optional<double> fallback, Range range) {
@@ -139,8 +167,9 @@ double YamlMap::number(const std::string& key, std::optional<double> fallback, R
     fail(key, "nothing (the key is required)", range.describe());
   }
   double out = 0.0;
-  if (!v.IsScalar() || !parse_double(v.Scalar(), out)) fail(key, describe_node(v), range.describe());
-  if (!range.contains(out)) fail(key, describe_node(v), range.describe());
+  const Parsed p = parse_node(v, out);
+  if (p == Parsed::not_finite) fail(key, describe_node(v), "a finite number" + range.bounds());
+  if (p != Parsed::finite || !range.contains(out)) fail(key, describe_node(v), range.describe());
   return out;
 }
 
@@ -151,7 +180,9 @@ long long YamlMap::integer(const std::string& key, std::optional<long long> fall
     fail(key, "nothing (the key is required)", "an integer");
   }
   double out = 0.0;
-  if (!v.IsScalar() || !parse_double(v.Scalar(), out) || std::floor(out) != out || std::abs(out) > 9e15)
+  const Parsed p = parse_node(v, out);
+  if (p == Parsed::not_finite) fail(key, describe_node(v), "a finite number: an integer" + range.bounds());
+  if (p != Parsed::finite || std::floor(out) != out || std::abs(out) > kMaxInteger)
     fail(key, describe_node(v), "an integer");
   if (!range.contains(out)) fail(key, describe_node(v), "an integer, " + range.describe());
   return static_cast<long long>(out);
@@ -210,8 +241,10 @@ std::vector<double> YamlMap::numbers(const std::string& key, std::optional<std::
   std::vector<double> out;
   for (std::size_t k = 0; k < v.size(); ++k) {
     double x = 0.0;
-    if (!v[k].IsScalar() || !parse_double(v[k].Scalar(), x) || !range.contains(x))
-      fail_at(file_, v[k], path(key) + "[" + std::to_string(k) + "]", describe_node(v[k]), range.describe());
+    const Parsed p = parse_node(v[k], x);
+    const std::string where = path(key) + "[" + std::to_string(k) + "]";
+    if (p == Parsed::not_finite) fail_at(file_, v[k], where, describe_node(v[k]), "a finite number" + range.bounds());
+    if (p != Parsed::finite || !range.contains(x)) fail_at(file_, v[k], where, describe_node(v[k]), range.describe());
     out.push_back(x);
   }
   return out;

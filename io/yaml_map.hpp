@@ -1,7 +1,8 @@
 #pragma once
 /// Strict reading of YAML maps: every value is type- and range-checked, every unknown key is an
 /// error with a "did you mean" suggestion, and every message names file, line, key, value found
-/// and what was expected.
+/// and what was expected. Every number read is finite: inf, nan, .inf and values beyond a double
+/// (1e400) are refused for every key ("expected a finite number").
 #include <limits>
 #include <optional>
 #include <set>
@@ -30,8 +31,15 @@ struct Range {
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
   static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   bool contains(double v) const;
+  /// "a number > 0", "a number in [0, 1)", ... as messages quote it.
   std::string describe() const;
+  /// The bounds alone: " > 0", " in [0, 1)", or "" for any number.
+  std::string bounds() const;
 };
+
+/// Largest magnitude of an integer key (exactly representable in a double); also the cap of a run's
+/// length in steps, whether given as time.steps or derived from time.duration.
+inline constexpr double kMaxInteger = 9e15;
 
 /// Closest candidate by edit distance, or "" when none is near.
 std::string closest_name(const std::string& word, const std::vector<std::string>& candidates);

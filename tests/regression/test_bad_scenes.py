@@ -70,6 +70,21 @@ CASES = {
                                "run"),
     "checkpoint_every_negative": (("checkpoint_every: 700", "checkpoint_every: -700"),
                                   "{f}:{L}: output.checkpoint_every: found '-700', expected an integer, a number >= 0", "run"),
+    # numbers that are not finite, and derived counts out of range (issue 25)
+    "friction_inf": (("friction: 0.1", "friction: inf"),
+                     "{f}:{L}: material.friction: found 'inf', expected a finite number >= 0", "run"),
+    "gravity_overflow": (("gravity: [0, -9.81, 0]", "gravity: [0, -1e400, 0]"),
+                         "{f}:{L}: gravity[1]: found '-1e400', expected a finite number", "run"),
+    "servo_pressure_yaml_inf": (("servo: {pressure: 4000}", "servo: {pressure: .inf}"),
+                                "{f}:{L}: walls[4].servo.pressure: found '.inf', expected a finite number > 0", "run"),
+    "duration_beyond_step_cap": (("steps: 1400 ", "duration: 1e300 "),
+                                 "{f}:{L}: time.duration: found '1e300', expected a run of at most 9e+15 steps", "run"),
+    "window_revolutions_no_step": (("window_steps: 300", "window_revolutions: 1e-9"),
+                                   "{f}:{L}: measurements.window_revolutions: found '1e-9', expected a window of 1 to "
+                                   "1e+15 steps", "run"),
+    "bin_width_too_many_bins": (("bin_width: 0.020", "bin_width: 1e-12"),
+                                "{f}:{L}: measurements.bin_width: found '1e-12', expected a bin width (m) that makes at "
+                                "most 10000 bins", "run"),
     # unknown keys, with and without a near name
     "unknown_key_did_you_mean": (("coefficient: 0.14", "coeficient: 0.14"),
                                  "{f}:{L}: damping.coeficient: unknown key (did you mean 'coefficient'?); allowed here: "

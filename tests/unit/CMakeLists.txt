@@ -78,3 +78,8 @@ pressdem_add_test(unit_large_page_allocator
   SOURCES test_large_page_allocator.cpp
   LABELS unit
   LIBS pressdem_core)
+
+pressdem_add_test(unit_scene_limits
+  SOURCES test_scene_limits.cpp
+  LABELS unit
+  LIBS pressdem_io)

@@ -1,0 +1,209 @@
+/// Scene limits (issue 25): every number finite and in its documented range, derived counts checked
+/// after the derivation, resources checked before they are used, geometry that cannot be right
+/// refused; each with the exact message. The scenes are configs/tiny_press.yaml with one change
+/// (ctest runs the tests in the source folder).
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "io/scene.hpp"
+#include "io/yaml_map.hpp"
+
+using namespace pressdem;
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// configs/tiny_press.yaml with `old` (which must occur once) replaced by `now`.
+std::string tiny_press_with(const std::string& old, const std::string& now) {
+  std::string text = read_text("configs/tiny_press.yaml");
+  const std::size_t at = text.find(old);
+  REQUIRE(at != std::string::npos);
+  REQUIRE(text.find(old, at + 1) == std::string::npos);
+  return text.replace(at, old.size(), now);
+}
+
+/// Line (1-based) of the first occurrence of `words` in `text`.
+int line_of(const std::string& text, const std::string& words) {
+  const std::size_t at = text.find(words);
+  REQUIRE(at != std::string::npos);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "bad.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no SceneError thrown)";
+}
+
+}  // namespace
+
+// ---- every number finite and in range ----
+
+struct Case {
+  const char* old;
+  const char* now;
+  const char* expected;  ///< after "bad.yaml:LINE: " (LINE: the line of `now`)
+};
+
+void check_cases(const std::vector<Case>& cases) {
+  for (const Case& c : cases) {
+    const std::string text = tiny_press_with(c.old, c.now);
+    const std::string expected = "bad.yaml:" + std::to_string(line_of(text, c.now)) + ": " + c.expected;
+    INFO("change: " << c.now);
+    const std::string message = error_of(text);
+    CHECK(message.substr(0, expected.size()) == expected);
+  }
+}
+
+TEST_CASE("inf, infinity, nan, .inf and 1e400 are refused in every section", "[unit][scene][limits]") {
+  check_cases({
+      {"friction: 0.1", "friction: inf", "material.friction: found 'inf', expected a finite number >= 0"},
+      {"normal_stiffness: 2000", "normal_stiffness: 1e400",
+       "material.normal_stiffness: found '1e400', expected a finite number > 0"},
+      {"gravity: [0, -9.81, 0]", "gravity: [0, -inf, 0]", "gravity[1]: found '-inf', expected a finite number"},
+      {"radius: 0.030, z_min", "radius: infinity, z_min", "walls[0].radius: found 'infinity', expected a finite number > 0"},
+      {"angular_velocity: 4*pi      #", "angular_velocity: 1e400      #",
+       "walls[2].angular_velocity: found '1e400', expected a finite number"},
+      {"angular_velocity: pi\n", "angular_velocity: 1e308*pi\n",
+       "walls[4].angular_velocity: found '1e308*pi', expected a finite number"},
+      {"servo: {pressure: 4000}", "servo: {pressure: .inf}",
+       "walls[4].servo.pressure: found '.inf', expected a finite number > 0"},
+      {"radius: 0.0035", "radius: NaN", "particles[0].structured_fill.radius: found 'NaN', expected a finite number > 0"},
+      {"z_range: [0.0, 0.120]", "z_range: [0.0, inf]",
+       "particles[0].structured_fill.z_range[1]: found 'inf', expected a finite number"},
+      {"  - structured_fill:\n", "  - ball: {position: [0, 1e400, 0.05], radius: 0.0035}\n  - structured_fill:\n",
+       "particles[0].ball.position[1]: found '1e400', expected a finite number"},
+      {"steps: 1400 ", "duration: nan ", "time.duration: found 'nan', expected a finite number >= 0"},
+      {"steps: 1400 ", "steps: inf ", "time.steps: found 'inf', expected a finite number: an integer >= 0"},
+      {"dt_fraction: 0.2", "dt_fraction: -.inf", "time.dt_fraction: found '-.inf', expected a finite number in (0, 1]"},
+      {"bin_width: 0.020", "bin_width: .NaN", "measurements.bin_width: found '.NaN', expected a finite number > 0"},
+      {"z_range: [0.0, 0.160]", "z_range: [-infinity, 0.160]",
+       "measurements.z_range[0]: found '-infinity', expected a finite number"},
+      {"window_steps: 300", "window_steps: 1e400",
+       "measurements.window_steps: found '1e400', expected a finite number: an integer in [1, 1e+15]"},
+      {"record_every: 50", "record_every: inf", "output.record_every: found 'inf', expected a finite number: an integer >= 0"},
+  });
+}
+
+TEST_CASE("derived counts are checked after the derivation, naming the key written", "[unit][scene][limits]") {
+  check_cases({
+      // dt = 0.2 dt_crit = 3.2e-5 s: 1e15 s is 3e19 steps, above the cap of time.steps
+      {"steps: 1400 ", "duration: 1e15 ",
+       "time.duration: found '1e15', expected a run of at most 9e+15 steps, as time.steps (2.88"},
+      // a revolution at 4 pi rad/s is 15600 steps: 1e-9 of it rounds to no step at all
+      {"window_steps: 300", "window_revolutions: 1e-9",
+       "measurements.window_revolutions: found '1e-9', expected a window of 1 to 1e+15 steps, as "
+       "measurements.window_steps (one revolution at 12.5664 rad/s is 15607.8 steps of 3.20352e-05 s); this one is 0 "
+       "steps"},
+      {"window_steps: 300", "window_revolutions: 1e12",
+       "measurements.window_revolutions: found '1e12', expected a window of 1 to 1e+15 steps"},
+      {"bin_width: 0.020", "bin_width: 1e-9",
+       "measurements.bin_width: found '1e-9', expected a bin width (m) that makes at most 10000 bins over [0, 0.16] m "
+       "(at least 1.6e-05 m); this one makes 1.6e+08 bins"},
+      {"pitch: 0.050\n", "pitch: 1e6\n",
+       "particles[0].structured_fill.pitch: found '1e6', expected a pitch (m) of at most 1e+06 ball spacings (7070 m "
+       "for radius 0.0035 m)"},
+  });
+}
+
+/// Every numeric scalar of `root` with its dotted path (as messages name it) and how to reach it.
+struct NumericKey {
+  std::string path;
+  std::vector<std::string> keys;  ///< map key, or "#k" for list item k
+};
+
+void collect_numbers(const YAML::Node& n, const std::string& path, std::vector<std::string>& keys,
+                     std::vector<NumericKey>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) {
+      const std::string k = kv.first.Scalar();
+      if (k == "sweep") continue;
+      keys.push_back(k);
+      collect_numbers(kv.second, path.empty() ? k : path + "." + k, keys, out);
+      keys.pop_back();
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      keys.push_back("#" + std::to_string(k));
+      collect_numbers(n[k], path + "[" + std::to_string(k) + "]", keys, out);
+      keys.pop_back();
+    }
+  } else if (n.IsScalar()) {
+    const std::string& v = n.Scalar();
+    const bool numeric = !v.empty() && (std::isdigit(static_cast<unsigned char>(v[0])) || v.find("pi") != std::string::npos ||
+                                        (v.size() > 1 && (v[0] == '-' || v[0] == '.') &&
+                                         (std::isdigit(static_cast<unsigned char>(v[1])) || v[1] == '.')));
+    if (numeric) out.push_back({path, keys});
+  }
+}
+
+std::string with_inf_at(const std::string& text, const NumericKey& key) {
+  YAML::Node root = YAML::Load(text);
+  YAML::Node node;
+  node.reset(root);
+  for (const std::string& k : key.keys) {
+    YAML::Node next;
+    if (k[0] == '#') next.reset(node[std::stoul(k.substr(1))]);
+    else next.reset(node[k]);
+    node.reset(next);
+  }
+  node = "inf";
+  YAML::Emitter e;
+  e << root;
+  return e.c_str();
+}
+
+TEST_CASE("every numeric key of the reference scenes refuses inf, naming that key", "[unit][scene][limits]") {
+  // tiny_press and tiny_box hold every wall type and particle block; the extensions write out the
+  // optional keys whose defaults the configs leave implicit.
+  std::vector<std::string> scenes = {read_text("configs/tiny_press.yaml"), read_text("configs/tiny_box.yaml")};
+  scenes.push_back(tiny_press_with("servo: {pressure: 4000}", "servo: {pressure: 4000, relaxation: 0.2, integral_time: "
+                                                              "0.05, max_speed: 0.1}"));
+  std::string& extended = scenes.back();
+  for (const auto& [old, now] : std::vector<std::pair<std::string, std::string>>{
+           {"friction: 0.1\n", "friction: 0.1\n  wall_normal_stiffness: 2000\n  wall_shear_stiffness: 2000\n  "
+                               "wall_friction: 0.1\n"},
+           {"    hand: left\n", "    hand: left\n    start_angle: 10\n"},
+           {"thickness_angle: 90}", "thickness_angle: 90, root_radius: 0.015}"},
+           {"      pitch: 0.050\n", "      pitch: 0.050\n      gap: 0.0001\n"},
+           {"resort_every_steps: 500\n", "resort_every_steps: 500\nguards: {max_overlap_fraction: 0.5, "
+                                         "max_energy_residual: 0.05}\n"},
+           {"steps: 1400 ", "duration: 0.05 "},
+           {"window_steps: 300", "window_revolutions: 1"},
+           {"helicoid: {worm: worm, turns: 2}", "helicoid: {worm: worm, turns: 2}\n  summary_from: 0.01\n  summary_to: 1"},
+       }) {
+    const std::size_t at = extended.find(old);
+    REQUIRE(at != std::string::npos);
+    extended.replace(at, old.size(), now);
+  }
+  scenes.push_back(tiny_press_with("dt_fraction: 0.2", "dt: 1e-5"));
+  std::size_t tried = 0;
+  for (const std::string& scene : scenes) {
+    REQUIRE_NOTHROW(parse_scene(scene, "reference.yaml"));
+    std::vector<NumericKey> keys;
+    std::vector<std::string> walk;
+    collect_numbers(YAML::Load(scene), "", walk, keys);
+    for (const NumericKey& key : keys) {
+      INFO("key " << key.path);
+      const std::string message = error_of(with_inf_at(scene, key));
+      CHECK(message.find(": " + key.path + ": found 'inf', expected a finite number") != std::string::npos);
+      ++tried;
+    }
+  }
+  CHECK(tried >= 100);
+}
