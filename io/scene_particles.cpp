@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <tuple>
 
 #include "io/scene_sections.hpp"
 #include "physics/fill.hpp"
@@ -32,6 +34,33 @@ std::string describe_fill(const char* kind, const FillReport& rep) {
   return buf;
 }
 
+/// Two balls at one position have no contact normal (the run would stop on NaN forces): refused,
+/// naming both balls (ids from 0 in block order), the position and the blocks they come from.
+void check_distinct_positions(const YAML::Node& list, const std::vector<std::size_t>& block_start,
+                              const std::string& file, const ParticleStore& store) {
+  std::vector<std::uint32_t> order(store.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  auto key = [&](std::uint32_t i) {
+    const Vec3& x = store.position[i];
+    return std::tuple(x.x(), x.y(), x.z(), i);
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  auto block_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(std::upper_bound(block_start.begin(), block_start.end(), i) - block_start.begin()) - 1;
+  };
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const std::uint32_t a = order[k - 1], b = order[k];
+    if (store.position[a] != store.position[b]) continue;
+    const Vec3& x = store.position[b];
+    std::ostringstream found;
+    found << "balls " << a << " and " << b << " both at [" << x.x() << ", " << x.y() << ", " << x.z() << "] m (ball "
+          << a << " from particles[" << block_of(a) << "])";
+    const std::size_t block = block_of(b);
+    YamlMap::fail_at(file, list[block], "particles[" + std::to_string(block) + "]", found.str(),
+                     "distinct ball positions (coincident balls have no contact normal)");
+  }
+}
+
 }  // namespace
 
 void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
@@ -41,7 +70,9 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
   if (!list.IsSequence())
     YamlMap::fail_at(top.file(), list, "particles", describe_node(list),
                      "a list of particle blocks (each with lattice, ball, structured_fill or random_fill)");
+  std::vector<std::size_t> block_start;  // first ball of each block
   for (std::size_t k = 0; k < list.size(); ++k) {
+    block_start.push_back(store.size());
     const std::string prefix = "particles[" + std::to_string(k) + "]";
     YamlMap item(list[k], prefix, top.file());
     if (item.has("lattice")) {
@@ -117,6 +148,7 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
     }
     item.finish();
   }
+  check_distinct_positions(list, block_start, top.file(), store);
 }
 
 }  // namespace pressdem

@@ -83,6 +83,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   read_particles(top, mat, scene);
   if (scene.particles.size() == 0)
     throw SceneError(file + ": particles: found no particles, expected at least one ball, lattice block or fill");
+  check_worm_room(top, scene);
   scene.dt_critical = scene_critical_dt(scene.config, scene.particles, scene.walls.size());
   YamlMap t = top.map("time");
   if (!top.has("time")) top.fail("time", "nothing (the key is required)", "a map with duration or steps");

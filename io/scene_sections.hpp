@@ -12,6 +12,9 @@ struct Material {
 
 /// walls: list of plane, casing, shaft, cover and worm walls with their motion and servo blocks.
 void read_walls(YamlMap& top, Scene& scene);
+/// After the particles: every worm section's thread gap (pitch minus the axial thread thickness)
+/// must hold one ball of the largest radius, else a SceneError naming the section's pitch.
+void check_worm_room(YamlMap& top, Scene& scene);
 /// particles: lattice blocks, single balls, structured (circle/helix) and random fills.
 void read_particles(YamlMap& top, const Material& material, Scene& scene);
 /// measurements: windows, axial bins, covers, casing, heat, helicoid sectors, summary interval.

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "io/scene_sections.hpp"
 #include "physics/simulation.hpp"
@@ -93,7 +94,96 @@ Wall read_worm(YamlMap& w) {
   return wall;
 }
 
+/// Axial extent [z_min, z_max] (m) of a casing, shaft or worm; false for other walls.
+bool axial_extent(const Wall& w, double& z0, double& z1) {
+  if (const auto* c = std::get_if<Casing>(&w.shape)) z0 = c->z_min, z1 = c->z_max;
+  else if (const auto* s = std::get_if<Shaft>(&w.shape)) z0 = s->z_min, z1 = s->z_max;
+  else if (const auto* m = std::get_if<Worm>(&w.shape)) z0 = m->sections().front().spec.z_start, z1 = m->end_z();
+  else return false;
+  return true;
+}
+
+std::string metres(double x) {
+  std::ostringstream s;
+  s << x << " m";
+  return s.str();
+}
+
+/// Walls that cannot fit the casings: a worm's tip or a shaft reaching the casing wall, a cover
+/// beyond the casing's radius or outside every casing's axial range. Walls are compared with the
+/// casings whose axial range they overlap; a scene without casing has nothing to compare with.
+void check_against_casings(const YAML::Node& list, const std::string& file, const Scene& scene) {
+  auto fail = [&](std::size_t k, const char* key, const std::string& expected) {
+    YamlMap::fail_at(file, list[k][key], "walls[" + std::to_string(k) + "]." + key, describe_node(list[k][key]),
+                     expected);
+  };
+  std::vector<std::size_t> casings;
+  for (std::size_t k = 0; k < scene.walls.size(); ++k)
+    if (std::holds_alternative<Casing>(scene.walls[k].shape)) casings.push_back(k);
+  if (casings.empty()) return;
+  for (std::size_t k = 0; k < scene.walls.size(); ++k) {
+    const Wall& w = scene.walls[k];
+    double z0 = 0.0, z1 = 0.0;
+    if (axial_extent(w, z0, z1) && !std::holds_alternative<Casing>(w.shape)) {
+      for (std::size_t c : casings) {
+        const Casing& casing = std::get<Casing>(scene.walls[c].shape);
+        if (z1 <= casing.z_min || z0 >= casing.z_max) continue;
+        const std::string of = " of the casing '" + scene.walls[c].name + "' (" + metres(casing.radius) + ")";
+        if (const auto* worm = std::get_if<Worm>(&w.shape); worm && worm->max_radius() > casing.radius)
+          fail(k, "tip_radius", "a tip radius (m) not above the radius" + of);
+        if (const auto* shaft = std::get_if<Shaft>(&w.shape); shaft && shaft->radius >= casing.radius)
+          fail(k, "radius", "a shaft radius (m) below the radius" + of);
+      }
+    }
+    if (const auto* disc = std::get_if<AnnularDisc>(&w.shape)) {
+      const Casing* around = nullptr;
+      for (std::size_t c : casings) {
+        const Casing& casing = std::get<Casing>(scene.walls[c].shape);
+        if (disc->z_c >= casing.z_min && disc->z_c <= casing.z_max) {
+          around = &casing;
+          if (disc->r_out > casing.radius)
+            fail(k, "outer_radius", "an outer radius (m) not above the radius of the casing '" + scene.walls[c].name +
+                                        "' (" + metres(casing.radius) + ") around the cover");
+        }
+      }
+      if (!around) {
+        std::string ranges;
+        for (std::size_t c : casings) {
+          const Casing& casing = std::get<Casing>(scene.walls[c].shape);
+          std::ostringstream r;
+          r << (ranges.empty() ? "" : ", ") << "[" << casing.z_min << ", " << casing.z_max << "] m of '"
+            << scene.walls[c].name << "'";
+          ranges += r.str();
+        }
+        fail(k, "z", "a cover position (m) within the axial range of a casing (" + ranges + ")");
+      }
+    }
+  }
+}
+
 }  // namespace
+
+void check_worm_room(YamlMap& top, Scene& scene) {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < scene.particles.size(); ++i) largest = std::max(largest, scene.particles.radius[i]);
+  const YAML::Node list = top.node("walls");
+  for (std::size_t k = 0; k < scene.walls.size(); ++k) {
+    const auto* worm = std::get_if<Worm>(&scene.walls[k].shape);
+    if (!worm) continue;
+    for (std::size_t j = 0; j < worm->sections().size(); ++j) {
+      const ThreadSpec& t = worm->sections()[j].spec;
+      const double gap = t.pitch * (1.0 - t.thickness_angle / (2.0 * std::numbers::pi));
+      if (gap >= 2.0 * largest) continue;
+      const YAML::Node at = list[k]["sections"][j]["pitch"];
+      std::ostringstream e;
+      e << "a pitch (m) whose thread gap (pitch minus the axial thread thickness: " << gap
+        << " m here) holds one ball of the largest radius (" << largest << " m: a gap of at least " << 2.0 * largest
+        << " m)";
+      YamlMap::fail_at(top.file(), at, "walls[" + std::to_string(k) + "].sections[" + std::to_string(j) + "].pitch",
+                       describe_node(at), e.str());
+    }
+  }
+}
 
 void read_walls(YamlMap& top, Scene& scene) {
   const YAML::Node list = top.node("walls");
@@ -121,6 +211,7 @@ void read_walls(YamlMap& top, Scene& scene) {
   if (scene.walls.size() > kMaxWalls)
     YamlMap::fail_at(top.file(), list, "walls", std::to_string(scene.walls.size()) + " walls",
                      "at most " + std::to_string(kMaxWalls) + " walls");
+  check_against_casings(list, top.file(), scene);
 }
 
 }  // namespace pressdem

@@ -207,3 +207,43 @@ TEST_CASE("every numeric key of the reference scenes refuses inf, naming that ke
   }
   CHECK(tried >= 100);
 }
+
+// ---- geometry that cannot be right ----
+
+TEST_CASE("walls that cannot fit the casing are refused", "[unit][scene][geometry]") {
+  check_cases({
+      {"tip_radius: 0.030", "tip_radius: 0.032",
+       "walls[2].tip_radius: found '0.032', expected a tip radius (m) not above the radius of the casing 'casing' "
+       "(0.03 m)"},
+      {"radius: 0.015, z_min: 0.0, z_max: 0.160, angular_velocity", "radius: 0.030, z_min: 0.0, z_max: 0.160, "
+                                                                    "angular_velocity",
+       "walls[1].radius: found '0.030', expected a shaft radius (m) below the radius of the casing 'casing' (0.03 m)"},
+      {"outer_radius: 0.030, facing: +z}", "outer_radius: 0.031, facing: +z}",
+       "walls[3].outer_radius: found '0.031', expected an outer radius (m) not above the radius of the casing "
+       "'casing' (0.03 m) around the cover"},
+      {"    z: 0.120", "    z: 0.170",
+       "walls[4].z: found '0.170', expected a cover position (m) within the axial range of a casing ([0, 0.16] m of "
+       "'casing')"},
+      // thread gap = 0.008 m x (1 - 90/360) = 0.006 m, below one 7 mm ball
+      {"{length: 0.100, pitch: 0.050, thickness_angle: 90}", "{length: 0.100, pitch: 0.008, thickness_angle: 90}",
+       "walls[2].sections[0].pitch: found '0.008', expected a pitch (m) whose thread gap (pitch minus the axial thread "
+       "thickness: 0.006 m here) holds one ball of the largest radius (0.0035 m: a gap of at least 0.007 m)"},
+  });
+}
+
+TEST_CASE("coincident balls are refused, naming both", "[unit][scene][geometry]") {
+  const std::string text = tiny_press_with("  - structured_fill:\n",
+                                           "  - ball: {position: [0, 0.022, 0.15], radius: 0.0035}\n"
+                                           "  - ball: {position: [0, 0.022, 0.15], radius: 0.003}\n"
+                                           "  - structured_fill:\n");
+  const int line = line_of(text, "radius: 0.003}");
+  CHECK(error_of(text) == "bad.yaml:" + std::to_string(line) +
+                              ": particles[1]: found balls 0 and 1 both at [0, 0.022, 0.15] m (ball 0 from "
+                              "particles[0]), expected distinct ball positions (coincident balls have no contact normal)");
+  // the same two positions apart by a micrometre are a valid scene
+  REQUIRE_NOTHROW(parse_scene(tiny_press_with("  - structured_fill:\n",
+                                              "  - ball: {position: [0, 0.022, 0.15], radius: 0.0035}\n"
+                                              "  - ball: {position: [0, 0.022, 0.150001], radius: 0.003}\n"
+                                              "  - structured_fill:\n"),
+                              "good.yaml"));
+}
