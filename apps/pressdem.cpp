@@ -11,6 +11,7 @@
 
 #include <omp.h>
 
+#include "io/memory_estimate.hpp"
 #include "io/run_driver.hpp"
 #include "io/scene.hpp"
 #include "io/sweep.hpp"
@@ -41,15 +42,7 @@ void print_derived(const pressdem::Scene& s) {
     min_mass = std::min(min_mass, m);
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
-  // Store, wall histories, wall clearances and candidates, neighbour entries (about 7 per ball:
-  // partner, row, shear, reverse slot, contact flag, record index, build buffer;
-  // a quarter of them with a 48-byte record across regions), list offsets, the list of balls with
-  // records, the cell grid (up to 4 cells per ball when it sorts by cells of one radius) and the
-  // build's cell-ordered copy (its copies of the old pairs' histories depend on how many pairs touch,
-  // and are left out); Simulation::memory_bytes() counts a running scene exactly.
-  const double walls = static_cast<double>(s.walls.size());
-  const double bytes_per_ball = 5 * 24 + 4 * 8 + 8 + 24 + 4 + pressdem::kWallSlots * 32 + 4 * walls + 4 +
-                                7 * (4 + 4 + 24 + 4 + 1 + 4 + 4 + 0.25 * 48) + 12 + 4 + 12 + 32 + 4 * 4;
+  const pressdem::MemoryEstimate memory = pressdem::estimate_memory(s);  // the estimate the reader checks
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  particles          %zu\n", s.particles.size());
   std::printf("  total mass         %.6g kg\n", mass);
@@ -59,8 +52,8 @@ void print_derived(const pressdem::Scene& s) {
   std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
   std::printf("  steps to run       %llu (%.6g s simulated)\n", static_cast<unsigned long long>(s.steps),
               static_cast<double>(s.steps) * s.config.dt);
-  std::printf("  estimated memory   %.3g MiB (%.0f bytes per ball)\n",
-              bytes_per_ball * static_cast<double>(s.particles.size()) / (1 << 20), bytes_per_ball);
+  std::printf("  estimated memory   %.3g MiB (%.0f bytes per ball)\n", memory.total() / (1 << 20), memory.bytes_per_ball);
+  std::printf("  machine memory     %.3g GiB available\n", pressdem::machine_memory_bytes() / (1 << 30));
   for (const std::string& line : s.fill_reports) std::printf("  fill               %s\n", line.c_str());
 }
 

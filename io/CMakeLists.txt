@@ -1,5 +1,6 @@
 add_library(pressdem_io STATIC
   checkpoint.cpp
+  memory_estimate.cpp
   progress.cpp
   run_driver.cpp
   run_summary.cpp

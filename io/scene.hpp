@@ -51,6 +51,12 @@ struct Scene {
   bool has_sweep = false;           ///< the file declares a sweep (see io/sweep.hpp)
 };
 
+/// Largest scene file read (bytes): 1 MiB, far above any scene of configs/ (under 5 KiB each).
+inline constexpr std::size_t kMaxSceneFileBytes = 1u << 20;
+
+/// The text of a scene file; SceneError for a missing file, a folder, anything but a regular file
+/// (FIFO, device such as /dev/zero), or a file above kMaxSceneFileBytes, before reading it.
+std::string read_scene_text(const std::string& path);
 /// Reads and validates a scene file. Throws SceneError naming file, line, key, value and expectation.
 Scene read_scene(const std::string& path);
 /// Same from text; `file` is used in messages.

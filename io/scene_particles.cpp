@@ -1,10 +1,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <sstream>
 #include <tuple>
 
 #include "io/scene_sections.hpp"
+#include "io/memory_estimate.hpp"
 #include "physics/fill.hpp"
 
 namespace pressdem {
@@ -61,6 +63,30 @@ void check_distinct_positions(const YAML::Node& list, const std::vector<std::siz
   }
 }
 
+/// Densest packing of equal spheres (Kepler): no region holds more ball volume than this fraction.
+constexpr double kDensestPacking = 0.7405;
+
+double ball_volume(double radius) { return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
+
+/// Refuses a block before it allocates: `more` balls (an estimate from the keys) on top of those
+/// placed must fit in memory; `key` names the key that drives the count.
+void require_room_for(const YamlMap& m, const std::string& key, const std::string& found, double more,
+                      const Scene& scene) {
+  const double balls = static_cast<double>(scene.particles.size()) + more;
+  std::string where = m.file();
+  const YAML::Node at = m.node_of(key);
+  if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
+  require_memory(balls * bytes_per_ball(scene.walls.size()), balls, machine_memory_bytes(), where + ": " + m.path(key),
+                 found);
+}
+
+std::string count_text(const char* what, double n) {
+  std::ostringstream s;
+  s.precision(3);
+  s << what << " (" << n << " balls)";
+  return s.str();
+}
+
 }  // namespace
 
 void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
@@ -86,6 +112,8 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       const double radius = l.number("radius", std::nullopt, Range::positive());
       const Vec3 velocity = l.vec3("velocity", Vec3::Zero());
       l.finish();
+      const double balls = counts[0] * counts[1] * counts[2];  // in double: no integer overflow
+      require_room_for(l, "counts", count_text(describe_node(list[k]["lattice"]["counts"]).c_str(), balls), balls, scene);
       for (int iz = 0; iz < counts[2]; ++iz)
         for (int iy = 0; iy < counts[1]; ++iy)
           for (int ix = 0; ix < counts[0]; ++ix)
@@ -123,6 +151,9 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       }
       fill.velocity = f.vec3("velocity", Vec3::Zero());
       f.finish();
+      const double most = kDensestPacking * fill.region.volume() / ball_volume(fill.radius);
+      require_room_for(f, "radius", count_text((describe_node(f.node_of("radius")) + " in the region").c_str(), most),
+                       most, scene);
       const FillReport rep = fill_structured(fill, scene.walls, mat.density, store);
       if (rep.placed == 0) f.fail("z_range", "a region where no ball fits", "room for at least one ball clear of the walls");
       scene.fill_reports.push_back(describe_fill("structured (circle/helix) fill", rep));
@@ -139,6 +170,21 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       fill.max_attempts = static_cast<std::uint64_t>(f.integer("max_attempts", 1000000, Range{1, 1e12}));
       fill.velocity = f.vec3("velocity", Vec3::Zero());
       f.finish();
+      const double most = kDensestPacking * fill.region.volume() / ball_volume(fill.radius);
+      if (fill.count > 0) {
+        require_room_for(f, "count", describe_node(f.node_of("count")), static_cast<double>(fill.count), scene);
+        if (static_cast<double>(fill.count) > most) {
+          std::ostringstream e;
+          e.precision(3);
+          e << "at most " << most << " balls of radius " << fill.radius << " m, what the region can hold at the "
+            << "densest packing (" << kDensestPacking << " of its volume " << fill.region.volume() << " m^3)";
+          f.fail("count", describe_node(f.node_of("count")), e.str());
+        }
+      } else {
+        const double asked = fill.solid_fraction * fill.region.volume() / ball_volume(fill.radius);
+        require_room_for(f, "solid_fraction", count_text(describe_node(f.node_of("solid_fraction")).c_str(), asked),
+                         asked, scene);
+      }
       const FillReport rep = fill_random(fill, scene.walls, mat.density, store);
       scene.fill_reports.push_back(describe_fill("random fill", rep));
       if (fill.count > 0 && rep.placed < fill.count)

@@ -1,8 +1,11 @@
+#include <sys/stat.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "io/memory_estimate.hpp"
 #include "io/scene_sections.hpp"
 #include "physics/simulation.hpp"
 
@@ -142,18 +145,41 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   scene.has_sweep = top.has("sweep");
   top.node("sweep");
   top.finish();
+  const MemoryEstimate need = estimate_memory(scene);
+  std::ostringstream found;
+  found << scene.particles.size() << " balls of " << need.bytes_per_ball << " bytes each with " << scene.walls.size()
+        << " walls";
+  require_memory(need.total(), need.balls, machine_memory_bytes(), file + ": particles", found.str());
   return scene;
 }
 
-Scene read_scene(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": no such scene file");
-  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a folder, expected a YAML scene file");
+std::string read_scene_text(const std::string& path) {
+  // stat, not open: opening a FIFO would wait for a writer, and /dev/zero never ends.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw SceneError(path + ": no such scene file");
+  if (S_ISDIR(st.st_mode)) throw SceneError(path + ": is a folder, expected a YAML scene file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISFIFO(st.st_mode)  ? "a FIFO"
+                       : S_ISCHR(st.st_mode) ? "a character device"
+                       : S_ISBLK(st.st_mode) ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw SceneError(path + ": is " + std::string(kind) + ", expected a regular YAML scene file");
+  }
+  const auto too_big = [&](const std::string& size) {
+    return SceneError(path + ": is " + size + " bytes, expected a scene file of at most " +
+                      std::to_string(kMaxSceneFileBytes) + " bytes (1 MiB)");
+  };
+  if (static_cast<unsigned long long>(st.st_size) > kMaxSceneFileBytes) throw too_big(std::to_string(st.st_size));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_scene(s.str(), path);
+  std::string text(kMaxSceneFileBytes + 1, '\0');  // one byte more: a file that grew since stat is seen
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSceneFileBytes) throw too_big("more than " + std::to_string(kMaxSceneFileBytes));
+  return text;
 }
+
+Scene read_scene(const std::string& path) { return parse_scene(read_scene_text(path), path); }
 
 }  // namespace pressdem

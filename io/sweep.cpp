@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "io/memory_estimate.hpp"
 #include "io/results_file.hpp"
 #include "io/scene.hpp"
 #include "io/yaml_map.hpp"
@@ -112,11 +113,14 @@ SweepPlan expand_sweep(const std::string& text, const std::string& file) {
   plan.folder = root["output"].IsDefined() && root["output"]["directory"].IsDefined()
                     ? root["output"]["directory"].Scalar()
                     : "results/" + name;
+  // One copy of the tree without the sweep block serves every case: each case sets the swept key,
+  // the name and the folder in it and emits it (copying the tree per case is quadratic in the values).
+  YAML::Node copy = YAML::Clone(root);
+  copy.remove("sweep");
   for (std::size_t k = 0; k < values.size(); ++k) {
-    YAML::Node copy = YAML::Clone(root);
-    copy.remove("sweep");
+    // Resolved anew each time: assigning a node to a handle re-points the handle to the new node.
     YAML::Node target = resolve(copy, plan.key, file, root["sweep"]["key"]);
-    target = values[k];
+    target = YAML::Clone(values[k]);
     SweepCase c;
     c.index = static_cast<int>(k);
     c.value = values[k].IsScalar() ? values[k].Scalar() : emit(values[k]);
@@ -155,16 +159,12 @@ std::string sweep_case_text(const std::string& text, const std::string& file, in
 }
 
 int run_sweep(const std::string& scene_path, const SweepOptions& options) {
-  std::error_code ec;
-  if (!fs::exists(scene_path, ec)) throw SceneError(scene_path + ": no such scene file");
-  if (fs::is_directory(scene_path, ec)) throw SceneError(scene_path + ": is a folder, expected a YAML scene file");
-  std::ifstream in(scene_path);
-  if (!in) throw SceneError(scene_path + ": cannot be read");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const SweepPlan plan = expand_sweep(buf.str(), scene_path);
+  const std::string text = read_scene_text(scene_path);
+  const SweepPlan plan = expand_sweep(text, scene_path);
   // Validate every case before anything runs or any folder is made.
-  for (const SweepCase& c : plan.cases) parse_sweep_case(plan, c, scene_path);
+  double largest_case = 0.0;  // bytes of the largest case (io/memory_estimate.hpp)
+  for (const SweepCase& c : plan.cases)
+    largest_case = std::max(largest_case, estimate_memory(parse_sweep_case(plan, c, scene_path)).total());
 
   const Rank rank = mpi_rank();
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -172,6 +172,11 @@ int run_sweep(const std::string& scene_path, const SweepOptions& options) {
   std::vector<const SweepCase*> mine;
   for (const SweepCase& c : plan.cases)
     if (c.index % rank.size == rank.rank) mine.push_back(&c);
+  const double at_once = static_cast<double>(std::min<std::size_t>(static_cast<std::size_t>(parallel), mine.size()));
+  std::ostringstream found;
+  found << at_once << " cases at once (sweep.parallel, sweep.threads), the largest needing " << largest_case / (1 << 20)
+        << " MiB";
+  require_memory(at_once * largest_case, 0.0, machine_memory_bytes(), scene_path + ": sweep.parallel", found.str());
   std::printf("sweep %s: %zu cases over '%s'; rank %d of %d runs %zu, %d at a time, %d thread(s) each\n",
               scene_path.c_str(), plan.cases.size(), plan.key.c_str(), rank.rank, rank.size, mine.size(), parallel,
               plan.threads_per_case);
@@ -244,7 +249,7 @@ int run_sweep(const std::string& scene_path, const SweepOptions& options) {
   }
   csv.close();
   if (header_done) {
-    ResultsFile h5 = ResultsFile::create(plan.folder + "/summary.h5", RunInfo{"", "", buf.str(), plan.threads_per_case, ""});
+    ResultsFile h5 = ResultsFile::create(plan.folder + "/summary.h5", RunInfo{"", "", text, plan.threads_per_case, ""});
     h5.write_array("/summary/case", columns[0], "1");
     h5.write_array("/summary/value", columns[1], "as in the scene");
     for (std::size_t k = 0; k < header_names.size(); ++k)

@@ -106,6 +106,11 @@ YAML::Node YamlMap::value(const std::string& key) {
 
 YAML::Node YamlMap::node(const std::string& key) { return value(key); }
 
+YAML::Node YamlMap::node_of(const std::string& key) const {
+  if (!node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
 namespace {
 
 /// What a scalar holds: a finite number, no number at all, or a number that is not finite (inf,

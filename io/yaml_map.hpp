@@ -63,6 +63,8 @@ class YamlMap {
   YamlMap map(const std::string& key);
   /// Raw node of a key (marks it as used).
   YAML::Node node(const std::string& key);
+  /// Raw node of a key without marking it (for messages about a key already read).
+  YAML::Node node_of(const std::string& key) const;
   /// Throws for the first key that was never read.
   void finish() const;
 

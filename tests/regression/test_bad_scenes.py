@@ -4,7 +4,8 @@ problem (the exact substring is asserted, with file:line where the format gives 
 output folder.
 
 Every case is a variant of configs/tiny_press.yaml (one change: {L} in the expected text is the line of
-that change, {f} the scene file) or a special file (empty, binary, a sentence, missing, a folder). Each
+that change, {f} the scene file) or a special file (empty, binary, a sentence, missing, a folder, a link to
+/dev/zero, a FIFO, a file above 1 MiB). Each
 runs as `pressdem run SCENE --output OUT` from an empty working folder (so the scene's own relative
 output.directory would land there) and, unless marked otherwise, also as `pressdem check SCENE`;
 afterwards OUT must not exist and the working folder must still be empty.
@@ -185,6 +186,17 @@ CASES = {
     "missing_file": (("missing", None), "{f}: no such scene file", "run"),
     "a_folder": (("folder", None), "{f}: is a folder, expected a YAML scene file", "run"),
     "sweep_missing_file": (("missing", None), "{f}: no such scene file", "sweep"),
+    # resources checked before they are used (issue 25)
+    "dev_zero": (("link", "/dev/zero"), "{f}: is a character device, expected a regular YAML scene file", "run"),
+    "sweep_dev_zero": (("link", "/dev/zero"), "{f}: is a character device, expected a regular YAML scene file",
+                       "sweep"),
+    "fifo": (("fifo", None), "{f}: is a FIFO, expected a regular YAML scene file", "run"),
+    "above_1_mib": (("big", 1048577), "{f}: is 1048577 bytes, expected a scene file of at most 1048576 bytes (1 MiB)",
+                    "run"),
+    "lattice_beyond_memory": (("  - structured_fill:\n", "  - lattice: {origin: [0, 0.02, 0.2], counts: [1000, 1000, "
+                                                         "4000], spacing: 0.01, radius: 0.0035}\n  - structured_fill:\n"),
+                              ["{f}:{L}: particles[0].lattice.counts: found a list of 3 items (4e+09 balls), expected "
+                               "a scene that fits in memory: it needs 3.27e+03 GiB, this machine has "], "run"),
 }
 
 
@@ -231,6 +243,16 @@ def make(base, change, path):
         return 1, ""
     if change[0] == "folder":
         os.makedirs(path)
+        return 1, ""
+    if change[0] == "link":
+        os.symlink(change[1], path)
+        return 1, ""
+    if change[0] == "fifo":
+        os.mkfifo(path)
+        return 1, ""
+    if change[0] == "big":
+        with open(path, "w") as f:
+            f.write("#" * (change[1] - 1) + "\n")
         return 1, ""
     pairs = change if isinstance(change, list) else [change]
     text = base

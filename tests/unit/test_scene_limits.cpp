@@ -2,8 +2,13 @@
 /// after the derivation, resources checked before they are used, geometry that cannot be right
 /// refused; each with the exact message. The scenes are configs/tiny_press.yaml with one change
 /// (ctest runs the tests in the source folder).
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -11,7 +16,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "io/memory_estimate.hpp"
 #include "io/scene.hpp"
+#include "io/sweep.hpp"
 #include "io/yaml_map.hpp"
 
 using namespace pressdem;
@@ -246,4 +253,133 @@ TEST_CASE("coincident balls are refused, naming both", "[unit][scene][geometry]"
                                               "  - ball: {position: [0, 0.022, 0.150001], radius: 0.003}\n"
                                               "  - structured_fill:\n"),
                               "good.yaml"));
+}
+
+// ---- resources: a sweep expands in time linear in its values ----
+
+TEST_CASE("a 1000-value sweep expands into 1000 cases with their values, fast", "[unit][scene][sweep]") {
+  std::string values;
+  for (int k = 0; k < 1000; ++k) values += (k ? ", " : "") + std::to_string(6 + k);
+  const std::string text = read_text("configs/tiny_sweep.yaml");
+  const std::string old = "values: [6.283185307179586, 12.566370614359172]";
+  const std::size_t at = text.find(old);
+  REQUIRE(at != std::string::npos);
+  const std::string scene = std::string(text).replace(at, old.size(), "values: [" + values + "]");
+  const auto start = std::chrono::steady_clock::now();
+  const SweepPlan plan = expand_sweep(scene, "sweep1000.yaml");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  REQUIRE(plan.cases.size() == 1000);
+  for (int k : {0, 1, 499, 998, 999}) {
+    const SweepCase& c = plan.cases[k];
+    INFO("case " << k);
+    CHECK(c.index == k);
+    CHECK(c.value == std::to_string(6 + k));
+    CHECK(c.folder == "results/tiny_sweep/case_" + std::to_string(k));
+    CHECK(c.scene_text.find("name: tiny_sweep_case" + std::to_string(k) + "\n") != std::string::npos);
+    CHECK(c.scene_text.find("angular_velocity: " + std::to_string(6 + k) + "\n") != std::string::npos);
+    CHECK(c.scene_text.find("sweep:") == std::string::npos);
+  }
+  // The case texts do not grow with the number of values (no case holds the value list).
+  CHECK(plan.cases[999].scene_text.size() < plan.cases[0].scene_text.size() + 20);
+  // Copying the whole tree per case took 90 to 130 s here; one copy takes 0.2 s of CPU. The bound
+  // is a hundred times that and catches only a quadratic expansion, not a slow machine.
+  CHECK(seconds < 30.0);
+}
+
+// ---- resources: memory and scene files checked before they are used ----
+
+TEST_CASE("the memory check names the key, what is needed and what the machine has", "[unit][scene][memory]") {
+  const double GiB = 1024.0 * 1024.0 * 1024.0;
+  const std::string where = "bad.yaml:12: particles[0].lattice.counts";
+  CHECK_NOTHROW(require_memory(2 * GiB, 1e6, 2 * GiB, where, "x"));
+  try {
+    require_memory(3 * GiB, 1e6, 2 * GiB, where, "a list of 3 items (1e+06 balls)");
+    FAIL("no SceneError");
+  } catch (const SceneError& e) {
+    CHECK(std::string(e.what()) == "bad.yaml:12: particles[0].lattice.counts: found a list of 3 items (1e+06 balls), "
+                                   "expected a scene that fits in memory: it needs 3 GiB, this machine has 2 GiB");
+  }
+  try {
+    require_memory(1.0, 5e9, 1e18, where, "a list of 3 items (5e+09 balls)");
+    FAIL("no SceneError");
+  } catch (const SceneError& e) {
+    CHECK(std::string(e.what()) == "bad.yaml:12: particles[0].lattice.counts: found a list of 3 items (5e+09 balls), "
+                                   "expected at most 4294967295 balls in all (ball ids are 32-bit)");
+  }
+  CHECK(machine_memory_bytes() > 0.0);
+}
+
+TEST_CASE("a block asking for more balls than memory holds is refused before it allocates", "[unit][scene][memory]") {
+  // 879 bytes per ball with tiny_press's 5 walls (4e9 balls: 3.27e3 GiB), 883 with tiny_box's 6 (1e12: 8.22e5 GiB)
+  CHECK(bytes_per_ball(5) == 879.0);
+  const std::string lattice = tiny_press_with(
+      "  - structured_fill:\n",
+      "  - lattice: {origin: [0, 0.02, 0.2], counts: [1000, 1000, 4000], spacing: 0.01, radius: 0.0035}\n"
+      "  - structured_fill:\n");
+  const std::string huge_fill = tiny_press_with("z_range: [0.0, 0.120]", "z_range: [0.0, 1e6]");
+  std::string box = read_text("configs/tiny_box.yaml");
+  const std::string random_1e12 = box.replace(box.find("count: 120"), 10, "count: 1e12");
+  struct Need {
+    std::string text, expected;
+  };
+  for (const Need& n : {Need{lattice, "particles[0].lattice.counts: found a list of 3 items (4e+09 balls), expected a "
+                                      "scene that fits in memory: it needs 3.27e+03 GiB, this machine has "},
+                        Need{huge_fill, "particles[0].structured_fill.radius: found '0.0035' in the region (8.74e+09 "
+                                        "balls), expected a scene that fits in memory: it needs 7.16e+03 GiB, this "
+                                        "machine has "},
+                        Need{random_1e12, "particles[1].random_fill.count: found '1e12', expected a scene that fits in "
+                                          "memory: it needs 8.22e+05 GiB, this machine has "}}) {
+    const std::string message = error_of(n.text);
+    INFO(message);
+    CHECK(message.find(n.expected) != std::string::npos);
+    CHECK(message.substr(message.size() - 4) == " GiB");
+  }
+}
+
+TEST_CASE("a random fill count beyond the densest packing of its region is refused", "[unit][scene][memory]") {
+  std::string box = read_text("configs/tiny_box.yaml");
+  box.replace(box.find("count: 120"), 10, "count: 5000");
+  CHECK(error_of(box) == "bad.yaml:" + std::to_string(line_of(box, "count: 5000")) +
+                             ": particles[1].random_fill.count: found '5000', expected at most 707 balls of radius 0.003 "
+                             "m, what the region can hold at the densest packing (0.741 of its volume 0.000108 m^3)");
+}
+
+TEST_CASE("check's memory estimate is the one the reader uses", "[unit][scene][memory]") {
+  const Scene s = parse_scene(read_text("configs/tiny_press.yaml"), "tiny_press.yaml");
+  const MemoryEstimate m = estimate_memory(s);
+  CHECK(m.balls == static_cast<double>(s.particles.size()));
+  CHECK(m.bytes_per_ball == bytes_per_ball(s.walls.size()));
+  CHECK(m.total() == m.balls * m.bytes_per_ball + m.measurement_bytes);
+  CHECK(m.measurement_bytes > 0.0);  // 8 axial bins, 12 helicoid sectors
+}
+
+TEST_CASE("scene files that are not regular or too big are refused before reading", "[unit][scene][files]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("pressdem_scene_files_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto error_reading = [](const std::string& path) {
+    try {
+      read_scene_text(path);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no SceneError thrown)");
+  };
+  CHECK(error_reading("/dev/zero") == "/dev/zero: is a character device, expected a regular YAML scene file");
+  const std::string fifo = (dir / "fifo.yaml").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(error_reading(fifo) == fifo + ": is a FIFO, expected a regular YAML scene file");
+  CHECK(error_reading(dir.string()) == dir.string() + ": is a folder, expected a YAML scene file");
+  CHECK(error_reading((dir / "none.yaml").string()) == (dir / "none.yaml").string() + ": no such scene file");
+  // A valid scene padded with a comment to exactly 1 MiB is read; one byte more is refused.
+  const std::string scene = read_text("configs/tiny_press.yaml");
+  const std::string padded = scene + "#" + std::string(kMaxSceneFileBytes - scene.size() - 2, 'x') + "\n";
+  REQUIRE(padded.size() == kMaxSceneFileBytes);
+  const std::string path = (dir / "big.yaml").string();
+  std::ofstream(path, std::ios::binary) << padded;
+  CHECK(read_scene_text(path).size() == kMaxSceneFileBytes);
+  std::ofstream(path, std::ios::binary) << padded << "\n";
+  CHECK(error_reading(path) == path + ": is 1048577 bytes, expected a scene file of at most 1048576 bytes (1 MiB)");
+  fs::remove_all(dir);
 }
