@@ -5,8 +5,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "io/scene_sections.hpp"
 #include "io/memory_estimate.hpp"
+#include "io/scene_sections.hpp"
 #include "physics/fill.hpp"
 
 namespace pressdem {

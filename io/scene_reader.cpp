@@ -1,6 +1,8 @@
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -156,7 +158,10 @@ Scene parse_scene(const std::string& text, const std::string& file) {
 std::string read_scene_text(const std::string& path) {
   // stat, not open: opening a FIFO would wait for a writer, and /dev/zero never ends.
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw SceneError(path + ": no such scene file");
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) throw SceneError(path + ": no such scene file");
+    throw SceneError(path + ": cannot be read (" + std::strerror(errno) + ")");
+  }
   if (S_ISDIR(st.st_mode)) throw SceneError(path + ": is a folder, expected a YAML scene file");
   if (!S_ISREG(st.st_mode)) {
     const char* kind = S_ISFIFO(st.st_mode)  ? "a FIFO"
