@@ -20,6 +20,7 @@
 #include "io/scene.hpp"
 #include "io/sweep.hpp"
 #include "io/yaml_map.hpp"
+#include "physics/simulation.hpp"
 
 using namespace pressdem;
 
@@ -382,4 +383,18 @@ TEST_CASE("scene files that are not regular or too big are refused before readin
   std::ofstream(path, std::ios::binary) << padded << "\n";
   CHECK(error_reading(path) == path + ": is 1048577 bytes, expected a scene file of at most 1048576 bytes (1 MiB)");
   fs::remove_all(dir);
+}
+
+TEST_CASE("the memory estimate bounds what a running scene holds", "[unit][scene][memory]") {
+  // The estimate is made before anything is allocated; Simulation::memory_bytes() counts the arrays
+  // of the running scene (capacities) after a few steps. The estimate must not be below it by more
+  // than the pair histories the formula leaves out (a quarter), nor far above it (a factor 3).
+  const Scene s = parse_scene(read_text("configs/tiny_press.yaml"), "tiny_press.yaml");
+  Simulation sim(s.config, s.particles, s.walls);
+  for (int k = 0; k < 20; ++k) sim.step();
+  const double held = static_cast<double>(sim.memory_bytes());
+  const double estimate = estimate_memory(s).total();
+  INFO("estimate " << estimate << " bytes, held " << held << " bytes");
+  CHECK(estimate > 0.75 * held);
+  CHECK(estimate < 3.0 * held);
 }
