@@ -3,6 +3,7 @@ add_library(pressdem_io STATIC
   checkpoint.cpp
   child_process.cpp
   folder_lock.cpp
+  memory_estimate.cpp
   progress.cpp
   run_driver.cpp
   run_summary.cpp

@@ -1,12 +1,20 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
+#include <sstream>
+#include <tuple>
 
+#include "io/memory_estimate.hpp"
 #include "io/scene_sections.hpp"
 #include "physics/fill.hpp"
 
 namespace pressdem {
 
 namespace {
+
+/// Most helices of a structured fill (one per ball spacing along a pitch).
+constexpr double kMaxHelixPhases = 1e6;
 
 AnnulusRegion read_region(YamlMap& m) {
   AnnulusRegion r;
@@ -28,6 +36,57 @@ std::string describe_fill(const char* kind, const FillReport& rep) {
   return buf;
 }
 
+/// Two balls at one position have no contact normal (the run would stop on NaN forces): refused,
+/// naming both balls (ids from 0 in block order), the position and the blocks they come from.
+void check_distinct_positions(const YAML::Node& list, const std::vector<std::size_t>& block_start,
+                              const std::string& file, const ParticleStore& store) {
+  std::vector<std::uint32_t> order(store.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  auto key = [&](std::uint32_t i) {
+    const Vec3& x = store.position[i];
+    return std::tuple(x.x(), x.y(), x.z(), i);
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  auto block_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(std::upper_bound(block_start.begin(), block_start.end(), i) - block_start.begin()) - 1;
+  };
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const std::uint32_t a = order[k - 1], b = order[k];
+    if (store.position[a] != store.position[b]) continue;
+    const Vec3& x = store.position[b];
+    std::ostringstream found;
+    found << "balls " << a << " and " << b << " both at [" << x.x() << ", " << x.y() << ", " << x.z() << "] m (ball "
+          << a << " from particles[" << block_of(a) << "])";
+    const std::size_t block = block_of(b);
+    YamlMap::fail_at(file, list[block], "particles[" + std::to_string(block) + "]", found.str(),
+                     "distinct ball positions (coincident balls have no contact normal)");
+  }
+}
+
+/// Densest packing of equal spheres (Kepler): no region holds more ball volume than this fraction.
+constexpr double kDensestPacking = 0.7405;
+
+double ball_volume(double radius) { return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
+
+/// Refuses a block before it allocates: `more` balls (an estimate from the keys) on top of those
+/// placed must fit in memory; `key` names the key that drives the count.
+void require_room_for(const YamlMap& m, const std::string& key, const std::string& found, double more,
+                      const Scene& scene) {
+  const double balls = static_cast<double>(scene.particles.size()) + more;
+  std::string where = m.file();
+  const YAML::Node at = m.node_of(key);
+  if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
+  require_memory(balls * bytes_per_ball(scene.walls.size()), balls, machine_memory_bytes(), where + ": " + m.path(key),
+                 found);
+}
+
+std::string count_text(const char* what, double n) {
+  std::ostringstream s;
+  s.precision(3);
+  s << what << " (" << n << " balls)";
+  return s.str();
+}
+
 }  // namespace
 
 void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
@@ -37,7 +96,9 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
   if (!list.IsSequence())
     YamlMap::fail_at(top.file(), list, "particles", describe_node(list),
                      "a list of particle blocks (each with lattice, ball, structured_fill or random_fill)");
+  std::vector<std::size_t> block_start;  // first ball of each block
   for (std::size_t k = 0; k < list.size(); ++k) {
+    block_start.push_back(store.size());
     const std::string prefix = "particles[" + std::to_string(k) + "]";
     YamlMap item(list[k], prefix, top.file());
     if (item.has("lattice")) {
@@ -51,6 +112,8 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       const double radius = l.number("radius", std::nullopt, Range::positive());
       const Vec3 velocity = l.vec3("velocity", Vec3::Zero());
       l.finish();
+      const double balls = counts[0] * counts[1] * counts[2];  // in double: no integer overflow
+      require_room_for(l, "counts", count_text(describe_node(list[k]["lattice"]["counts"]).c_str(), balls), balls, scene);
       for (int iz = 0; iz < counts[2]; ++iz)
         for (int iy = 0; iy < counts[1]; ++iy)
           for (int ix = 0; ix < counts[0]; ++ix)
@@ -76,11 +139,21 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
         fill.helix_z_min = helix[0];
         fill.helix_z_max = helix[1];
         fill.pitch = f.number("pitch", std::nullopt, Range::positive());
+        const double spacing = 2 * fill.radius + (fill.gap > 0 ? fill.gap : 0.02 * fill.radius);
+        if (!(fill.pitch / spacing <= kMaxHelixPhases)) {  // phases = floor(pitch / spacing), physics/fill.cpp
+          std::ostringstream e;
+          e << "a pitch (m) of at most " << kMaxHelixPhases << " ball spacings (" << kMaxHelixPhases * spacing
+            << " m for radius " << fill.radius << " m): one helix per spacing fills a pitch";
+          f.fail("pitch", describe_node(f.node("pitch")), e.str());
+        }
       } else {
         f.node("pitch");
       }
       fill.velocity = f.vec3("velocity", Vec3::Zero());
       f.finish();
+      const double most = kDensestPacking * fill.region.volume() / ball_volume(fill.radius);
+      require_room_for(f, "radius", count_text((describe_node(f.node_of("radius")) + " in the region").c_str(), most),
+                       most, scene);
       const FillReport rep = fill_structured(fill, scene.walls, mat.density, store);
       if (rep.placed == 0) f.fail("z_range", "a region where no ball fits", "room for at least one ball clear of the walls");
       scene.fill_reports.push_back(describe_fill("structured (circle/helix) fill", rep));
@@ -97,6 +170,21 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       fill.max_attempts = static_cast<std::uint64_t>(f.integer("max_attempts", 1000000, Range{1, 1e12}));
       fill.velocity = f.vec3("velocity", Vec3::Zero());
       f.finish();
+      const double most = kDensestPacking * fill.region.volume() / ball_volume(fill.radius);
+      if (fill.count > 0) {
+        require_room_for(f, "count", describe_node(f.node_of("count")), static_cast<double>(fill.count), scene);
+        if (static_cast<double>(fill.count) > most) {
+          std::ostringstream e;
+          e.precision(3);
+          e << "at most " << most << " balls of radius " << fill.radius << " m, what the region can hold at the "
+            << "densest packing (" << kDensestPacking << " of its volume " << fill.region.volume() << " m^3)";
+          f.fail("count", describe_node(f.node_of("count")), e.str());
+        }
+      } else {
+        const double asked = fill.solid_fraction * fill.region.volume() / ball_volume(fill.radius);
+        require_room_for(f, "solid_fraction", count_text(describe_node(f.node_of("solid_fraction")).c_str(), asked),
+                         asked, scene);
+      }
       const FillReport rep = fill_random(fill, scene.walls, mat.density, store);
       scene.fill_reports.push_back(describe_fill("random fill", rep));
       if (fill.count > 0 && rep.placed < fill.count)
@@ -106,6 +194,7 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
     }
     item.finish();
   }
+  check_distinct_positions(list, block_start, top.file(), store);
 }
 
 }  // namespace pressdem

@@ -1,10 +1,15 @@
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "io/memory_estimate.hpp"
 #include "io/scene_sections.hpp"
 #include "physics/simulation.hpp"
 
@@ -131,6 +136,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   read_particles(top, mat, scene);
   if (scene.particles.size() == 0)
     throw SceneError(file + ": particles: found no particles, expected at least one ball, lattice block or fill");
+  check_worm_room(top, scene);
   scene.dt_critical = scene_critical_dt(scene.config, scene.particles, scene.walls.size());
   YamlMap t = top.map("time");
   if (!top.has("time")) top.fail("time", "nothing (the key is required)", "a map with duration or steps");
@@ -152,6 +158,11 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     if (!std::isfinite(scene.config.dt))
       t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]),
              "time.dt in seconds: this scene has no contacts to derive dt_crit from");
+    if (!(scene.config.dt > 0.0)) {
+      std::ostringstream s;
+      s << "a time step > 0 s (dt_crit = " << scene.dt_critical << " s: material.normal_stiffness or density out of scale)";
+      t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]), s.str());
+    }
   }
   if (t.has("steps") && t.has("duration"))
     t.fail("steps", "both steps and duration", "only one of time.steps or time.duration (s)");
@@ -160,7 +171,14 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     t.node("duration");
   } else {
     const double duration = t.number("duration", std::nullopt, Range::non_negative());
-    scene.steps = static_cast<std::uint64_t>(std::llround(duration / scene.config.dt));
+    const double steps = std::round(duration / scene.config.dt);  // in double: no integer overflow
+    if (!(steps <= kMaxInteger)) {
+      std::ostringstream s;
+      s << "a run of at most " << kMaxInteger << " steps, as time.steps (" << kMaxInteger * scene.config.dt
+        << " s at dt = " << scene.config.dt << " s); this one is " << steps << " steps";
+      t.fail("duration", describe_node(root["time"]["duration"]), s.str());
+    }
+    scene.steps = static_cast<std::uint64_t>(steps);
   }
   t.finish();
 
@@ -178,18 +196,44 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   scene.has_sweep = top.has("sweep");
   top.node("sweep");
   top.finish();
+  const MemoryEstimate need = estimate_memory(scene);
+  std::ostringstream found;
+  found << scene.particles.size() << " balls of " << need.bytes_per_ball << " bytes each with " << scene.walls.size()
+        << " walls";
+  require_memory(need.total(), need.balls, machine_memory_bytes(), file + ": particles", found.str());
   return scene;
 }
 
-Scene read_scene(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw SceneError(path + ": no such scene file");
-  if (std::filesystem::is_directory(path, ec)) throw SceneError(path + ": is a folder, expected a YAML scene file");
+std::string read_scene_text(const std::string& path) {
+  // stat, not open: opening a FIFO would wait for a writer, and /dev/zero never ends.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) throw SceneError(path + ": no such scene file");
+    throw SceneError(path + ": cannot be read (" + std::strerror(errno) + ")");
+  }
+  if (S_ISDIR(st.st_mode)) throw SceneError(path + ": is a folder, expected a YAML scene file");
+  if (!S_ISREG(st.st_mode)) {
+    const char* kind = S_ISFIFO(st.st_mode)  ? "a FIFO"
+                       : S_ISCHR(st.st_mode) ? "a character device"
+                       : S_ISBLK(st.st_mode) ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw SceneError(path + ": is " + std::string(kind) + ", expected a regular YAML scene file");
+  }
+  const auto too_big = [&](const std::string& size) {
+    return SceneError(path + ": is " + size + " bytes, expected a scene file of at most " +
+                      std::to_string(kMaxSceneFileBytes) + " bytes (1 MiB)");
+  };
+  if (static_cast<unsigned long long>(st.st_size) > kMaxSceneFileBytes) throw too_big(std::to_string(st.st_size));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path + ": cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_scene(s.str(), path);
+  std::string text(kMaxSceneFileBytes + 1, '\0');  // one byte more: a file that grew since stat is seen
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSceneFileBytes) throw too_big("more than " + std::to_string(kMaxSceneFileBytes));
+  return text;
 }
+
+Scene read_scene(const std::string& path) { return parse_scene(read_scene_text(path), path); }
 
 }  // namespace pressdem

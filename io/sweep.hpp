@@ -30,9 +30,6 @@ SweepPlan expand_sweep(const std::string& text, const std::string& file);
 struct Scene;
 Scene parse_sweep_case(const SweepPlan& plan, const SweepCase& c, const std::string& file);
 
-/// Scene text of one case of a sweep scene; the text itself when it has no sweep.
-std::string sweep_case_text(const std::string& text, const std::string& file, int index);
-
 struct SweepOptions {
   std::string executable;   ///< the pressdem binary to run each case with
   bool quiet = true;
