@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/scene_sections.hpp"
+#include "physics/contact_model_registry.hpp"
 #include "physics/simulation.hpp"
 
 namespace pressdem {
@@ -19,6 +20,7 @@ void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
   c.particle_contact.kn = m.number("normal_stiffness", std::nullopt, Range::positive());
   c.particle_contact.ks = m.number("shear_stiffness", c.particle_contact.kn, Range::positive());
   c.particle_contact.friction = m.number("friction", 0.0, Range::non_negative());
+  c.contact_model = *find_contact_model(m.choice("contact_law", contact_model_names(), "linear"));
   c.wall_contact = c.particle_contact;
   c.wall_contact.kn = m.number("wall_normal_stiffness", c.particle_contact.kn, Range::positive());
   c.wall_contact.ks = m.number("wall_shear_stiffness", c.particle_contact.ks, Range::positive());

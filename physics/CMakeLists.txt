@@ -1,5 +1,6 @@
 add_library(pressdem_physics STATIC
   contact_history.cpp
+  contact_model_registry.cpp
   fill.cpp
   helicoid_sectors.cpp
   integrator_drift.cpp

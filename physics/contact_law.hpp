@@ -1,7 +1,11 @@
 #pragma once
-/// Linear spring contact with Coulomb friction and an optional viscous dashpot.
+/// The contact law's interface (ContactParameters, ContactLane) and the linear spring contact with
+/// Coulomb friction and an optional viscous dashpot, the law a scene gets by default
+/// (`material.contact_law: linear`). Other laws live in files of their own and are registered in
+/// physics/contact_model_registry.cpp (ARCHITECTURE.md §4).
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "core/vec3.hpp"
 
@@ -44,15 +48,29 @@ struct ContactResult {
   bool sliding = false;          ///< the Coulomb cap was active
 };
 
-/// Linear normal spring Fn = kn * overlap, incremental tangential spring Fs += -ks * dus capped at
-/// mu * Fn, optional viscous dashpot with damping ratio `viscous_ratio` on normal and shear.
-/// Stateless apart from the tangential displacement history passed by reference.
-struct LinearContactLaw {
+/// What a scene says about one kind of contact (ball-ball or ball-wall), whatever the law: the
+/// parameters every law is built from (Law{parameters}). The time-step estimate and the guards read
+/// kn and ks as the contact's stiffness.
+struct ContactParameters {
   double kn = 2000.0;             ///< normal stiffness (N/m)
   double ks = 2000.0;             ///< shear stiffness (N/m)
   double friction = 0.1;          ///< Coulomb coefficient mu (-)
   double viscous_ratio = 0.0;     ///< critical damping ratio of the dashpots (-), 0 = off
   bool allow_pulling = false;     ///< let the normal dashpot make the normal force tensile
+};
+
+/// Linear normal spring Fn = kn * overlap, incremental tangential spring Fs += -ks * dus capped at
+/// mu * Fn, optional viscous dashpot with damping ratio `viscous_ratio` on normal and shear.
+/// Stateless apart from the tangential displacement history passed by reference.
+///
+/// A law is what the pair and wall loops (physics/pair_contacts_loop.hpp,
+/// physics/wall_contacts_loop.hpp) are instantiated on: built as Law{parameters}, with the name the
+/// scene gives it (kName) and the stages below as `const noexcept` members on a ContactLane:
+/// project_motion() and the static history_rescale() (which split_motion() combines), then
+/// spring_forces<Viscous>(). A law that keeps this tangential history may derive from this one and
+/// replace spring_forces() only.
+struct LinearContactLaw : ContactParameters {
+  static constexpr std::string_view kName = "linear";
 
   /// shear: tangential spring displacement of this particle relative to the other body (m),
   /// updated in place: rotated into the current tangent plane (magnitude kept), advanced by

@@ -216,14 +216,15 @@ struct alignas(kThreadScratchAlignment) PairBatch {
     }
   }
 
-  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0. Four loops over the lanes, each
-  /// with at most one chain of a division and a square root, so that the processor overlaps many
-  /// lanes' chains: the distance and its inverse; the geometry and the history's projection
-  /// (LinearContactLaw::project_motion); the history's rescaling; the forces (spring_forces). Every
-  /// value rounds as in one loop.
-  template <bool ViscousLaw>
-  void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
-    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loops vectorise
+  /// Evaluates every lane with the contact law Law (physics/contact_law.hpp) built from parameters.
+  /// ViscousLaw must be parameters.viscous_ratio > 0. Four loops over the lanes, each with at most
+  /// one chain of a division and a square root, so that the processor overlaps many lanes' chains:
+  /// the distance and its inverse; the geometry and the history's projection (Law::project_motion);
+  /// the history's rescaling (Law::history_rescale); the forces (Law::spring_forces). Every value
+  /// rounds as in one loop.
+  template <bool ViscousLaw, class Law = LinearContactLaw>
+  void evaluate(const ContactParameters& parameters, double dt) noexcept {
+    const Law law{parameters};  // a local law cannot alias the lanes: the loops vectorise
     for (int k = 0; k < count; ++k) {
       distance[k] = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
       inverse_distance[k] = 1.0 / distance[k];
@@ -264,7 +265,7 @@ struct alignas(kThreadScratchAlignment) PairBatch {
       sz[k] = c.sz;
     }
     for (int k = 0; k < count; ++k) {
-      const double rescale = LinearContactLaw::history_rescale(old_length2[k], new_length2[k]);
+      const double rescale = Law::history_rescale(old_length2[k], new_length2[k]);
       sx[k] *= rescale;
       sy[k] *= rescale;
       sz[k] *= rescale;
@@ -273,7 +274,7 @@ struct alignas(kThreadScratchAlignment) PairBatch {
       const double ux = nx[k], uy = ny[k], uz = nz[k], ai = arm_i[k], aj = arm_j[k];
       ContactLane c{ux, uy, uz, depth[k], vx[k], vy[k], vz[k], meff[k], sx[k], sy[k], sz[k]};
       if constexpr (ViscousLaw) c.vn = vn[k];
-      law.spring_forces<ViscousLaw>(c, dt);
+      law.template spring_forces<ViscousLaw>(c, dt);
       sx[k] = c.sx;
       sy[k] = c.sy;
       sz[k] = c.sz;

@@ -2,6 +2,7 @@
 /// Numerical and physical settings of a run that are not particles or walls.
 #include "core/vec3.hpp"
 #include "physics/contact_law.hpp"
+#include "physics/contact_model_registry.hpp"
 #include "physics/guards.hpp"
 
 namespace pressdem {
@@ -13,8 +14,9 @@ namespace pressdem {
 enum class DampingModel { none, local, viscous };
 
 struct SimulationConfig {
-  LinearContactLaw particle_contact;           ///< ball-ball law
-  LinearContactLaw wall_contact;               ///< ball-wall law
+  ContactModel contact_model = linear_contact_model();  ///< the contact law, for pairs and walls
+  ContactParameters particle_contact;          ///< ball-ball parameters of the law
+  ContactParameters wall_contact;              ///< ball-wall parameters of the law
   DampingModel damping = DampingModel::local;
   double local_damping = 0.14;                 ///< alpha of the local model (-), 0 <= alpha < 1
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);        ///< m/s^2

@@ -53,13 +53,15 @@ struct alignas(kThreadScratchAlignment) WallBatch {
     wvx[k] = wall_velocity.x(), wvy[k] = wall_velocity.y(), wvz[k] = wall_velocity.z();
   }
 
-  /// Evaluates every lane. ViscousLaw must be law.viscous_ratio > 0.
-  template <bool ViscousLaw>
-  void evaluate(const LinearContactLaw& shared_law, double dt) noexcept {
-    const LinearContactLaw law = shared_law;  // a local copy cannot alias the lanes: the loop vectorises
+  /// Evaluates every lane with the contact law Law (physics/contact_law.hpp) built from parameters:
+  /// its split_motion() then its spring_forces(). ViscousLaw must be parameters.viscous_ratio > 0.
+  template <bool ViscousLaw, class Law = LinearContactLaw>
+  void evaluate(const ContactParameters& parameters, double dt) noexcept {
+    const Law law{parameters};  // a local law cannot alias the lanes: the loop vectorises
     for (int k = 0; k < count; ++k) {
       ContactLane c{nx[k], ny[k], nz[k], overlap[k], vx[k], vy[k], vz[k], mass[k], sx[k], sy[k], sz[k]};
-      law.apply<ViscousLaw>(c, dt);
+      law.split_motion(c);
+      law.template spring_forces<ViscousLaw>(c, dt);
       sx[k] = c.sx, sy[k] = c.sy, sz[k] = c.sz;
       fx[k] = c.fx, fy[k] = c.fy, fz[k] = c.fz;
       if constexpr (ViscousLaw) dfx[k] = c.dx, dfy[k] = c.dy, dfz[k] = c.dz;

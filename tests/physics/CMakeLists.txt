@@ -80,3 +80,8 @@ pressdem_add_test(physics_step_allocation
   LABELS physics
   LIBS pressdem_physics)
 set_tests_properties(physics_step_allocation PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+pressdem_add_test(physics_contact_model
+  SOURCES test_contact_model.cpp
+  LABELS physics
+  LIBS pressdem_io)

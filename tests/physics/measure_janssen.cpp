@@ -60,7 +60,7 @@ enum WallIndex { kCasing = 0, kBottom = 1, kTop = 2 };
 void add_plane_stress(const Simulation& sim, const std::vector<double>& planes, std::vector<double>& sum) {
   const ParticleStore& p = sim.particles();
   const NeighbourList& nl = sim.neighbours();
-  const LinearContactLaw& law = sim.config().particle_contact;
+  const LinearContactLaw law{sim.config().particle_contact};
   const double area = kPi * kCasingRadius * kCasingRadius;
   for (std::size_t i = 0; i + 1 < nl.row_offset.size(); ++i) {
     for (std::uint32_t e = nl.row_offset[i]; e < nl.row_offset[i + 1]; ++e) {

@@ -185,7 +185,7 @@ TEST_CASE("the step books every pair force and torque as a brute-force sum over 
         const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
         const Vec3 v = p.velocity[i] - p.velocity[j] - (ai * p.omega[i] + aj * p.omega[j]).cross(nrm);
         Vec3 shear = Vec3::Zero();
-        const ContactResult r = config.particle_contact.evaluate(
+        const ContactResult r = LinearContactLaw{config.particle_contact}.evaluate(
             {nrm, overlap, v, p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])}, shear, dt);
         force[i] += r.force;
         force[j] -= r.force;

@@ -55,7 +55,7 @@ Shot shot(double beta, double clearance, double k = kStiffness, double dt_overri
   const Vec3 x(kRho * std::cos(kTheta), kRho * std::sin(kTheta), front_height() + clearance);
   s.particles.add(x, Vec3(0.0, 0.0, -kSpeed), kRadius, kDensity);
   s.config = reference_config();
-  for (LinearContactLaw* law : {&s.config.particle_contact, &s.config.wall_contact}) law->kn = law->ks = k;
+  for (ContactParameters* law : {&s.config.particle_contact, &s.config.wall_contact}) law->kn = law->ks = k;
   s.config.dt = dt_override > 0.0 ? dt_override : 0.2 * Simulation(s.config, s.particles, s.walls).critical_dt();
   return s;
 }

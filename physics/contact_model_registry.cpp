@@ -1,0 +1,46 @@
+#include "physics/contact_model_registry.hpp"
+
+#include <stdexcept>
+
+#include "physics/contact_law.hpp"
+#include "physics/contact_model_loops.hpp"
+
+namespace pressdem {
+
+namespace {
+
+/// The registered laws: a new law is one line here (and its file, physics/contact_law.hpp says
+/// what it provides).
+std::vector<ContactModel>& registry() {
+  static std::vector<ContactModel> models = {
+      contact_model_of<LinearContactLaw>(),
+  };
+  return models;
+}
+
+}  // namespace
+
+const ContactModel& linear_contact_model() noexcept {
+  static const ContactModel linear = contact_model_of<LinearContactLaw>();
+  return linear;
+}
+
+const ContactModel* find_contact_model(std::string_view name) noexcept {
+  for (const ContactModel& m : registry())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::vector<std::string> contact_model_names() {
+  std::vector<std::string> names;
+  for (const ContactModel& m : registry()) names.emplace_back(m.name);
+  return names;
+}
+
+void register_contact_model(const ContactModel& model) {
+  if (find_contact_model(model.name))
+    throw std::invalid_argument("contact law '" + std::string(model.name) + "' is registered already");
+  registry().push_back(model);
+}
+
+}  // namespace pressdem
