@@ -68,7 +68,8 @@ struct ContactParameters {
 /// scene gives it (kName) and the stages below as `const noexcept` members on a ContactLane:
 /// project_motion() and the static history_rescale() (which split_motion() combines), then
 /// spring_forces<Viscous>(). A law that keeps this tangential history may derive from this one and
-/// replace spring_forces() only.
+/// replace spring_forces() only (apply() and evaluate(), the one-contact forms, stay the linear
+/// law's own).
 struct LinearContactLaw : ContactParameters {
   static constexpr std::string_view kName = "linear";
 

@@ -46,16 +46,16 @@ if(PRESSDEM_AVX2_ONLY)
 endif()
 
 ## The instruction-set paths that -march=native leaves out on this machine: the units with SIMD
-## kernels (with the pair batch, the wall batch, flat_components.hpp and four_lanes.hpp) checked by
+## kernels (the pair and wall loops, instantiated in contact_model_registry.cpp, with the pair batch,
+## the wall batch, flat_components.hpp and four_lanes.hpp) checked by
 ## the compiler, syntax and templates only, for an AVX-512 target and for an AVX2-only one, so that an
 ## edit made on one machine kind cannot break the other's build unseen.
 get_target_property(pressdem_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 list(TRANSFORM pressdem_eigen_dirs PREPEND "-I")
 set(pressdem_simd_sources
+  ${CMAKE_SOURCE_DIR}/physics/contact_model_registry.cpp
   ${CMAKE_SOURCE_DIR}/physics/integrator_drift.cpp
-  ${CMAKE_SOURCE_DIR}/physics/integrator_finish.cpp
-  ${CMAKE_SOURCE_DIR}/physics/pair_contacts.cpp
-  ${CMAKE_SOURCE_DIR}/physics/wall_contacts.cpp)
+  ${CMAKE_SOURCE_DIR}/physics/integrator_finish.cpp)
 foreach(isa icelake-server haswell)
   add_test(NAME unit_compiles_for_${isa}
     COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
