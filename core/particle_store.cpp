@@ -2,12 +2,43 @@
 
 #include <algorithm>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "core/particle_fields.hpp"
 
 namespace pressdem {
 
+namespace {
+/// The value an optional field starts at.
+template <class T>
+T zero_of() {
+  if constexpr (std::is_same_v<T, Vec3>)
+    return Vec3::Zero();
+  else
+    return T{};
+}
+
+/// Gives every held per-slot field that is shorter than the store (the optional ones add() does not
+/// name) its starting value up to size() balls.
+void pad_fields(ParticleStore& p) {
+  const std::size_t n = p.size();
+  for_each_field_of(p, kPermuted, [&](const auto& field, auto& array) {
+    using T = typename std::remove_cvref_t<decltype(field)>::Element;
+    if (array.size() < n) array.resize(n, zero_of<T>());
+  });
+}
+}  // namespace
+
+void ParticleStore::enable(std::uint32_t optional) {
+  optional_fields |= optional;
+  pad_fields(*this);
+}
+
 std::uint32_t ParticleStore::add(const Vec3& x, const Vec3& v, double r, double density, const Vec3& w) {
   const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  const auto new_id = static_cast<std::uint32_t>(size());
+  const std::uint32_t new_id = next_id++;
   position.push_back(x);
   velocity.push_back(v);
   omega.push_back(w);
@@ -19,8 +50,28 @@ std::uint32_t ParticleStore::add(const Vec3& x, const Vec3& v, double r, double 
   inv_inertia.push_back(1.0 / (0.4 * m * r * r));
   id.push_back(new_id);
   wall_history.push_back(WallHistory{});
-  index_of_id.push_back(new_id);
+  pad_fields(*this);
+  index_of_id.push_back(static_cast<std::uint32_t>(size() - 1));
   return new_id;
+}
+
+void ParticleStore::remove(std::span<const std::uint32_t> ids) {
+  const std::size_t n = size();
+  std::vector<bool> drop(n, false);
+  for (std::uint32_t gone : ids) {
+    if (gone >= next_id || index_of_id[gone] == kNoSlot || drop[index_of_id[gone]])
+      throw std::invalid_argument("cannot remove particle id " + std::to_string(gone) +
+                                  ": no such particle (or named twice)");
+    drop[index_of_id[gone]] = true;
+  }
+  // Stable compaction of every per-slot field: the remaining balls keep their order.
+  for_each_field_of(*this, kPermuted, [&](const auto&, auto& array) {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!drop[k]) array[kept++] = array[k];
+    array.resize(kept);
+  });
+  index_ids();
 }
 
 namespace {
@@ -49,49 +100,28 @@ void apply_order(Field& field, std::span<const std::uint32_t> order, LargeArray<
 }  // namespace
 
 void ParticleStore::permute(std::span<const std::uint32_t> order) {
-  // index_of_id serves as the marks of the cycles, then is rebuilt from the moved ids.
+  // index_of_id (next_id >= size() entries) serves as the marks of the cycles, then is rebuilt from
+  // the moved ids.
   LargeArray<std::uint32_t>& seen = index_of_id;
   std::fill(seen.begin(), seen.end(), 0u);
   std::uint32_t pass = 0;
-  apply_order(position, order, seen, ++pass);
-  apply_order(velocity, order, seen, ++pass);
-  apply_order(omega, order, seen, ++pass);
-  apply_order(force, order, seen, ++pass);
-  apply_order(torque, order, seen, ++pass);
-  apply_order(radius, order, seen, ++pass);
-  apply_order(mass, order, seen, ++pass);
-  apply_order(inv_mass, order, seen, ++pass);
-  apply_order(inv_inertia, order, seen, ++pass);
-  apply_order(id, order, seen, ++pass);
-  apply_order(wall_history, order, seen, ++pass);
+  for_each_field_of(*this, kPermuted, [&](const auto&, auto& array) { apply_order(array, order, seen, ++pass); });
+  index_ids();
+}
+
+void ParticleStore::index_ids() {
+  index_of_id.assign(next_id, kNoSlot);
   for (std::size_t k = 0; k < id.size(); ++k) index_of_id[id[k]] = static_cast<std::uint32_t>(k);
 }
 
 void ParticleStore::reserve(std::size_t n) {
-  position.reserve(n);
-  velocity.reserve(n);
-  omega.reserve(n);
-  force.reserve(n);
-  torque.reserve(n);
-  radius.reserve(n);
-  mass.reserve(n);
-  inv_mass.reserve(n);
-  inv_inertia.reserve(n);
-  id.reserve(n);
-  wall_history.reserve(n);
-  index_of_id.reserve(n);
+  for_each_field_of(*this, 0, [&](const auto&, auto& array) { array.reserve(n); });
 }
-
-namespace {
-template <class Array>
-std::size_t held(const Array& v) {
-  return v.capacity() * sizeof(v[0]);
-}
-}  // namespace
 
 std::size_t ParticleStore::memory_bytes() const noexcept {
-  return held(position) + held(velocity) + held(omega) + held(force) + held(torque) + held(radius) + held(mass) +
-         held(inv_mass) + held(inv_inertia) + held(id) + held(wall_history) + held(index_of_id);
+  std::size_t bytes = 0;
+  for_each_field_of(*this, kCounted, [&](const auto&, const auto& array) { bytes += array.capacity() * sizeof(array[0]); });
+  return bytes;
 }
 
 }  // namespace pressdem

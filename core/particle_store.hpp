@@ -20,8 +20,17 @@ struct WallHistorySlot {
 inline constexpr int kWallSlots = 6;
 using WallHistory = std::array<WallHistorySlot, kWallSlots>;
 
+/// The optional per-ball fields (bits): a store holds one only when its scene needs it.
+namespace OptionalField {
+inline constexpr std::uint32_t insertion_time = 1u;  ///< balls inserted while the scene runs
+}  // namespace OptionalField
+
+/// index_of_id of an id whose ball was removed.
+inline constexpr std::uint32_t kNoSlot = UINT32_MAX;
+
 /// All particle state, one array per field; index i is the storage slot, id[i] the stable identity.
-/// Solid spheres: moment of inertia 2/5 m r^2.
+/// Solid spheres: moment of inertia 2/5 m r^2. The fields and where each takes part are listed once,
+/// in core/particle_fields.hpp; a new field is a member here and a line there.
 class ParticleStore {
  public:
   LargeArray<Vec3> position;     ///< centre (m)
@@ -33,17 +42,31 @@ class ParticleStore {
   LargeArray<double> mass;       ///< kg
   LargeArray<double> inv_mass;   ///< 1/kg
   LargeArray<double> inv_inertia;///< 1/(kg m^2)
-  LargeArray<std::uint32_t> id;  ///< stable id, dense 0..size-1
+  LargeArray<std::uint32_t> id;  ///< stable id, never reused: below next_id, not dense once balls were removed
   LargeArray<WallHistory> wall_history;
-  LargeArray<std::uint32_t> index_of_id;  ///< storage slot of each id
+  LargeArray<double> insertion_time;      ///< optional (OptionalField::insertion_time): time of insertion (s)
+  LargeArray<std::uint32_t> index_of_id;  ///< per id below next_id: its storage slot, kNoSlot once removed
+  std::uint32_t next_id = 0;              ///< the id the next added ball gets
+  std::uint32_t optional_fields = 0;      ///< OptionalField bits of the optional fields held
 
   std::size_t size() const noexcept { return position.size(); }
 
-  /// Appends a ball; returns its id. density in kg/m^3.
+  /// True when the store holds the fields of `optional` (OptionalField bits; 0 is always held).
+  bool holds(std::uint32_t optional) const noexcept { return (optional_fields & optional) == optional; }
+  /// Allocates the optional fields of `optional` (zero for the balls already there).
+  void enable(std::uint32_t optional);
+
+  /// Appends a ball; returns its id (next_id). density in kg/m^3. Optional fields start at zero.
   std::uint32_t add(const Vec3& x, const Vec3& v, double r, double density, const Vec3& w = Vec3::Zero());
+
+  /// Removes the balls of the given ids (each must be present, once); the others keep their order.
+  void remove(std::span<const std::uint32_t> ids);
 
   /// Reorders every field so that new slot k holds old slot order[k]; ids and histories move along.
   void permute(std::span<const std::uint32_t> order);
+
+  /// Rebuilds index_of_id (next_id entries) from the ids.
+  void index_ids();
 
   void reserve(std::size_t n);
 

@@ -314,6 +314,7 @@ RunState read_checkpoint(const std::string& path, const CheckpointShape& scene) 
       slot.shear = r.vec3();
     }
   p.index_of_id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>("index_of_id", n);
+  p.next_id = static_cast<std::uint32_t>(n);
   s.pair_history.resize(r.count(2 * sizeof(std::uint32_t) + 3 * sizeof(double), "contact histories"));
   for (PairHistoryRecord& x : s.pair_history) {
     x.id_a = r.pod<std::uint32_t>();
