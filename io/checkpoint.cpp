@@ -8,13 +8,14 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "core/particle_fields.hpp"
 #include "io/atomic_file.hpp"
 
 namespace pressdem {
 
 namespace {
 
-constexpr char kMagic[16] = "PRESSDEM-CKPT-4";
+constexpr char kMagic[16] = "PRESSDEM-CKPT-5";
 constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);
 
 class Writer {
@@ -30,18 +31,42 @@ class Writer {
     pod(v.y());
     pod(v.z());
   }
+  void item(const Vec3& v) { vec3(v); }
+  void item(double v) { pod(v); }
+  void item(std::uint32_t v) { pod(v); }
+  void item(const WallHistory& h) {
+    for (const WallHistorySlot& slot : h) {
+      pod(slot.key);
+      vec3(slot.shear);
+    }
+  }
+  /// A per-ball field: its count, then each ball's item.
+  template <class T, class Alloc>
+  void items(const std::vector<T, Alloc>& v) {
+    pod<std::uint64_t>(v.size());
+    for (const T& x : v) item(x);
+  }
   template <class T, class Alloc>
   void pods(const std::vector<T, Alloc>& v) {
     pod<std::uint64_t>(v.size());
     for (const T& x : v) pod(x);
   }
-  template <class Alloc>
-  void vec3s(const std::vector<Vec3, Alloc>& v) {
-    pod<std::uint64_t>(v.size());
-    for (const Vec3& x : v) vec3(x);
-  }
   std::string bytes;
 };
+
+/// Bytes of one ball's item of a per-ball field in the file (packed, no padding).
+template <class T>
+constexpr std::size_t item_bytes() {
+  if constexpr (std::is_same_v<T, Vec3>)
+    return 3 * sizeof(double);
+  else if constexpr (std::is_same_v<T, WallHistory>)
+    return kWallSlots * (sizeof(std::int32_t) + 3 * sizeof(double));
+  else
+    return sizeof(T);
+}
+
+/// Optional fields this build knows (OptionalField bits).
+constexpr std::uint32_t kKnownOptionalFields = OptionalField::insertion_time;
 
 /// Reads the fields of a checkpoint whose checksum matched. Every count is checked against the
 /// bytes left and, where the scene fixes it, against the scene before anything is allocated.
@@ -89,11 +114,20 @@ class Reader {
     for (T& x : v) x = pod<T>();
     return v;
   }
-  template <class Array = std::vector<Vec3>>
-  Array vec3s(const char* what, std::size_t expected) {
-    Array v(count(3 * sizeof(double), what, expected));
-    for (Vec3& x : v) x = vec3();
-    return v;
+  void item(Vec3& v) { v = vec3(); }
+  void item(double& v) { v = pod<double>(); }
+  void item(std::uint32_t& v) { v = pod<std::uint32_t>(); }
+  void item(WallHistory& h) {
+    for (WallHistorySlot& slot : h) {
+      slot.key = pod<std::int32_t>();
+      slot.shear = vec3();
+    }
+  }
+  /// A per-ball field written by Writer::items, of `expected` balls.
+  template <class T, class Alloc>
+  void items(std::vector<T, Alloc>& v, const char* what, std::size_t expected) {
+    v.resize(count(item_bytes<T>(), what, expected));
+    for (T& x : v) item(x);
   }
   bool at_end() const { return pos_ == size_; }
 
@@ -155,21 +189,25 @@ WindowResult read_window(Reader& r, const CheckpointShape& scene) {
   return x;
 }
 
-/// Refuses ids that are not a permutation of 0..N-1 matching index_of_id, and history records
-/// naming particles or walls that do not exist: they are used as indices later.
-void check_ids(Reader& r, const SimulationState& s, std::size_t walls) {
-  const ParticleStore& p = s.particles;
+/// Refuses ids that are not distinct and below next_id (then builds index_of_id from them), and
+/// history records naming particles or walls that do not exist: they are used as indices later.
+void check_ids(Reader& r, SimulationState& s, std::size_t walls) {
+  ParticleStore& p = s.particles;
   const std::size_t n = p.id.size();
-  std::vector<bool> seen(n, false);
+  if (p.next_id < n) r.corrupt("the next id " + std::to_string(p.next_id) + " is below the particle count");
+  std::vector<bool> seen(p.next_id, false);
   for (std::size_t slot = 0; slot < n; ++slot) {
     const std::uint32_t id = p.id[slot];
-    if (id >= n) r.corrupt("particle id " + std::to_string(id) + " out of range 0.." + std::to_string(n - 1));
+    if (id >= p.next_id)
+      r.corrupt("particle id " + std::to_string(id) + " out of range 0.." + std::to_string(p.next_id - 1));
     if (seen[id]) r.corrupt("particle id " + std::to_string(id) + " appears twice");
     seen[id] = true;
-    if (p.index_of_id[id] != slot) r.corrupt("index_of_id does not match the ids");
   }
+  p.index_ids();
+  const auto present = [&](std::uint32_t id) { return id < p.next_id && p.index_of_id[id] != kNoSlot; };
   for (const PairHistoryRecord& x : s.pair_history)
-    if (x.id_a >= n || x.id_b >= n || x.id_a == x.id_b) r.corrupt("a contact history record names no valid pair");
+    if (!present(x.id_a) || !present(x.id_b) || x.id_a == x.id_b)
+      r.corrupt("a contact history record names no valid pair");
   for (const WallHistory& h : p.wall_history)
     for (const WallHistorySlot& slot : h)
       if (slot.key < -1 || (slot.key >= 0 && static_cast<std::size_t>(slot.key / 8) >= walls))
@@ -213,23 +251,9 @@ void write_checkpoint(const std::string& path, const RunState& state) {
   w.pod(state.scene_hash);
   const SimulationState& s = state.simulation;
   const ParticleStore& p = s.particles;
-  w.vec3s(p.position);
-  w.vec3s(p.velocity);
-  w.vec3s(p.omega);
-  w.vec3s(p.force);
-  w.vec3s(p.torque);
-  w.pods(p.radius);
-  w.pods(p.mass);
-  w.pods(p.inv_mass);
-  w.pods(p.inv_inertia);
-  w.pods(p.id);
-  w.pod<std::uint64_t>(p.wall_history.size());
-  for (const WallHistory& h : p.wall_history)
-    for (const WallHistorySlot& slot : h) {
-      w.pod(slot.key);
-      w.vec3(slot.shear);
-    }
-  w.pods(p.index_of_id);
+  w.pod(p.next_id);
+  w.pod(p.optional_fields);
+  for_each_field_of(p, kCheckpointed, [&](const auto&, const auto& array) { w.items(array); });
   w.pod<std::uint64_t>(s.pair_history.size());
   for (const PairHistoryRecord& r : s.pair_history) {
     w.pod(r.id_a);
@@ -296,25 +320,11 @@ RunState read_checkpoint(const std::string& path, const CheckpointShape& scene) 
   SimulationState& s = state.simulation;
   ParticleStore& p = s.particles;
   const std::size_t n = scene.particles;
-  p.position = r.vec3s<LargeArray<Vec3>>("positions", n);
-  p.velocity = r.vec3s<LargeArray<Vec3>>("velocities", n);
-  p.omega = r.vec3s<LargeArray<Vec3>>("angular velocities", n);
-  p.force = r.vec3s<LargeArray<Vec3>>("forces", n);
-  p.torque = r.vec3s<LargeArray<Vec3>>("torques", n);
-  p.radius = r.pods<double, LargeArray<double>>("radii", n);
-  p.mass = r.pods<double, LargeArray<double>>("masses", n);
-  p.inv_mass = r.pods<double, LargeArray<double>>("inverse masses", n);
-  p.inv_inertia = r.pods<double, LargeArray<double>>("inverse inertias", n);
-  p.id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>("ids", n);
-  constexpr std::size_t kSlotBytes = sizeof(std::int32_t) + 3 * sizeof(double);
-  p.wall_history.resize(r.count(kWallSlots * kSlotBytes, "wall histories", n));
-  for (WallHistory& h : p.wall_history)
-    for (WallHistorySlot& slot : h) {
-      slot.key = r.pod<std::int32_t>();
-      slot.shear = r.vec3();
-    }
-  p.index_of_id = r.pods<std::uint32_t, LargeArray<std::uint32_t>>("index_of_id", n);
-  p.next_id = static_cast<std::uint32_t>(n);
+  p.next_id = r.pod<std::uint32_t>();
+  p.optional_fields = r.pod<std::uint32_t>();
+  if ((p.optional_fields & ~kKnownOptionalFields) != 0)
+    r.corrupt("optional fields " + std::to_string(p.optional_fields) + " are not all known to this build");
+  for_each_field_of(p, kCheckpointed, [&](const auto& field, auto& array) { r.items(array, field.name, n); });
   s.pair_history.resize(r.count(2 * sizeof(std::uint32_t) + 3 * sizeof(double), "contact histories"));
   for (PairHistoryRecord& x : s.pair_history) {
     x.id_a = r.pod<std::uint32_t>();

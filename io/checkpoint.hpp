@@ -1,5 +1,5 @@
 #pragma once
-/// Checkpoints: the complete run state in one binary file (format PRESSDEM-CKPT-4, docs/outputs.md),
+/// Checkpoints: the complete run state in one binary file (format PRESSDEM-CKPT-5, docs/outputs.md),
 /// ending in a 64-bit FNV-1a checksum of everything before it. Written to a temporary file, fsynced
 /// and renamed into place, so that a crash or a full disk mid-write keeps the previous checkpoint.
 #include <cstddef>

@@ -1,8 +1,11 @@
 #include "io/results_file.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <numeric>
+#include <type_traits>
 
+#include "core/particle_fields.hpp"
 #include "core/particle_store.hpp"
 #include "io/results_file_state.hpp"
 
@@ -166,15 +169,22 @@ SnapshotInfo ResultsFile::write_snapshot(std::int64_t step, double time, const P
   State& s = state();
   const std::size_t n = particles.size();
   const std::string which = "snapshot of step " + std::to_string(step);
-  if (particles.velocity.size() != n || particles.omega.size() != n || particles.radius.size() != n ||
-      particles.id.size() != n || particles.index_of_id.size() != n)
-    s.fail(which + ": particle arrays of different lengths");
-  std::vector<std::size_t> slot(n);  // row k holds particle id k
-  for (std::size_t k = 0; k < n; ++k) {
-    slot[k] = particles.index_of_id[k];
-    if (slot[k] >= n || particles.id[slot[k]] != k) s.fail(which + ": particle ids are not 0..N-1");
+  // Rows in increasing id order (ids are stable, not dense once balls were removed).
+  std::vector<std::size_t> slot;
+  slot.reserve(n);
+  for (std::uint32_t id = 0; id < particles.index_of_id.size(); ++id) {
+    const std::uint32_t k = particles.index_of_id[id];
+    if (k == kNoSlot) continue;
+    if (k >= n || particles.id[k] != id) s.fail(which + ": particle ids do not match index_of_id");
+    slot.push_back(k);
   }
-  s.require_room(s.flush_bytes() + 2 * n * (9 * sizeof(double) + sizeof(double) + sizeof(std::uint32_t)));
+  if (slot.size() != n) s.fail(which + ": particle ids do not match index_of_id");
+  std::uint64_t bytes = 0;
+  for_each_field_of(particles, kSnapshotted, [&](const auto& field, const auto& array) {
+    if (array.size() != n) s.fail(which + ": particle field " + std::string(field.name) + " has another length");
+    bytes += 2 * n * sizeof(array[0]);
+  });
+  s.require_room(s.flush_bytes() + bytes);
   char group_path[32];
   std::snprintf(group_path, sizeof group_path, "/snapshots/%06zu", s.snapshots.size());
   const std::string g = group_path;
@@ -182,19 +192,21 @@ SnapshotInfo ResultsFile::write_snapshot(std::int64_t step, double time, const P
   H5Id group = s.own(H5Gcreate2(s.file.get(), group_path, lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                      "create group '" + g + "'");
   const hid_t loc = group.get();
-  std::vector<double> rows(3 * n);
-  const auto vectors = [&](const char* name, std::span<const Vec3> v, const char* unit) {
-    for (std::size_t k = 0; k < n; ++k) std::copy_n(v[slot[k]].data(), 3, &rows[3 * k]);
-    s.write_fixed(loc, g + "/" + name, name, {n, 3}, rows.data(), unit);
-  };
-  vectors("position", particles.position, "m");
-  vectors("velocity", particles.velocity, "m/s");
-  vectors("omega", particles.omega, "rad/s");
-  for (std::size_t k = 0; k < n; ++k) rows[k] = particles.radius[slot[k]];
-  s.write_fixed(loc, g + "/radius", "radius", {n}, rows.data(), "m");
-  std::vector<std::uint32_t> ids(n);
-  std::iota(ids.begin(), ids.end(), 0u);
-  s.write_fixed(loc, g + "/id", "id", {n}, ids.data(), "1");
+  // One dataset per snapshotted field of the manifest (core/particle_fields.hpp): N x 3 for a vector.
+  for_each_field_of(particles, kSnapshotted, [&](const auto& field, const auto& array) {
+    using T = typename std::remove_cvref_t<decltype(field)>::Element;
+    if constexpr (std::is_same_v<T, Vec3>) {
+      std::vector<double> rows(3 * n);
+      for (std::size_t k = 0; k < n; ++k) std::copy_n(array[slot[k]].data(), 3, &rows[3 * k]);
+      s.write_fixed(loc, g + "/" + field.name, field.name, {n, 3}, rows.data(), field.unit);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      std::vector<T> rows(n);
+      for (std::size_t k = 0; k < n; ++k) rows[k] = array[slot[k]];
+      s.write_fixed(loc, g + "/" + field.name, field.name, {n}, rows.data(), field.unit);
+    } else {
+      s.fail(which + ": particle field " + std::string(field.name) + " has no snapshot layout");
+    }
+  });
   s.write_attribute(loc, g, "step", step);  // time last: open_append takes a group without it as unfinished
   s.write_attribute(loc, g, "time", time);
   s.snapshots.push_back({g, step, time, n});

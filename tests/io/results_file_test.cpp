@@ -236,7 +236,7 @@ TEST_CASE("results file: errors name the file and the HDF5 object", "[io]") {
   CHECK_THROWS_WITH(f.append_series("a/b", 1.0, "1"), Contains("'a/b'"));
   ParticleStore p = particles(3, 0.0);
   p.id[1] = 7;
-  CHECK_THROWS_WITH(f.write_snapshot(4, 0.5, p), Contains("snapshot of step 4") && Contains("ids are not 0..N-1"));
+  CHECK_THROWS_WITH(f.write_snapshot(4, 0.5, p), Contains("snapshot of step 4") && Contains("particle ids do not match index_of_id"));
   CHECK(f.snapshots().empty());
 }
 

@@ -1,4 +1,4 @@
-"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-4) for the regression tests.
+"""Reader of pressdem checkpoints (io/checkpoint.cpp, format PRESSDEM-CKPT-5) for the regression tests.
 
 read(path) gives a dict of named fields (numpy arrays or numbers) in file order, and under "_offsets" the
 byte range (start, length) of each array field, for tests that alter a checkpoint. The layout mirrors
@@ -10,11 +10,12 @@ import struct
 
 import numpy as np
 
-MAGIC = b"PRESSDEM-CKPT-4\0"
+MAGIC = b"PRESSDEM-CKPT-5\0"
 CHECKSUM_BYTES = 8
 WALL_SLOTS = 6          # core/particle_store.hpp kWallSlots
 LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
 SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState
+OPTIONAL_INSERTION_TIME = 1  # core/particle_store.hpp OptionalField::insertion_time
 LEDGER_NAMES = ["kinetic_translation", "kinetic_rotation", "spring", "gravity_work", "wall_work", "slip",
                 "damping", "initial_mechanical", "scale"]
 
@@ -68,6 +69,9 @@ class _Reader:
     def u64(self):
         return struct.unpack("<Q", self.take(8))[0]
 
+    def u32(self):
+        return struct.unpack("<I", self.take(4))[0]
+
     def f64(self):
         return struct.unpack("<d", self.take(8))[0]
 
@@ -103,6 +107,9 @@ def read(path):
     r.take(16)
     c = {"scene_hash": r.u64()}
     offsets = {}
+    c["next_id"] = r.u32()
+    c["optional_fields"] = r.u32()
+    # The checkpointed fields of core/particle_fields.hpp, in manifest order.
     for name in ("position", "velocity", "omega", "force", "torque"):
         c[name] = r.array("<f8", 3)
         offsets[name] = r.last
@@ -110,11 +117,14 @@ def read(path):
         c[name] = r.array("<f8")
         offsets[name] = r.last
     c["id"] = r.array("<u4")
+    offsets["id"] = r.last
     n = r.count()
     offsets["wall_history"] = (r.pos, n * WALL_SLOTS * WALL_SLOT.itemsize)
     c["wall_history"] = np.frombuffer(r.take(n * WALL_SLOTS * WALL_SLOT.itemsize),
                                       dtype=WALL_SLOT).reshape(n, WALL_SLOTS).copy()
-    c["index_of_id"] = r.array("<u4")
+    if c["optional_fields"] & OPTIONAL_INSERTION_TIME:
+        c["insertion_time"] = r.array("<f8")
+        offsets["insertion_time"] = r.last
     n = r.count()
     offsets["pair_history"] = (r.pos, n * PAIR_RECORD.itemsize)
     c["pair_history"] = np.frombuffer(r.take(n * PAIR_RECORD.itemsize), dtype=PAIR_RECORD).copy()

@@ -7,13 +7,13 @@ LD_PRELOAD helper checkpoint_spy (checkpoint.bin.1, about 2.4 kB). Every restart
 signal) with exactly one line on stderr: "pressdem: DAMAGED: " and one of
 
   not a pressdem checkpoint (bad header)                 the first 16 bytes are not a pressdem header
-  checkpoint format X, this build reads PRESSDEM-CKPT-4  a header of another version
+  checkpoint format X, this build reads PRESSDEM-CKPT-5  a header of another version
   checkpoint is truncated                                shorter than the header and the checksum
   checkpoint is damaged or truncated (its checksum ...)  the FNV-1a checksum at the end does not match
 
 Cases: (1) one byte changed, at every byte of the header and the checksum and at every 7th byte between;
 (2) the file cut to every length from 0 to 40 and every 13th length beyond; (3) the header of the
-previous format, PRESSDEM-CKPT-3, refused naming both formats; (4) a byte changed and the checksum
+previous format, PRESSDEM-CKPT-4, refused naming both formats; (4) a byte changed and the checksum
 recomputed (the reader's own checks: every 11th byte): each restart ends without a signal, in status 0, 1
 (refused: one line "pressdem: DAMAGED: checkpoint is inconsistent (...)" or another clear line) or 3
 (a stability guard); (5) resealed files with a duplicated id, an id out of range, a pair record naming
@@ -100,10 +100,10 @@ def body(t):
     t.check(not bad, f"the file cut to each of {len(lengths)} lengths is refused in status 1 with one line {bad[:3]}")
 
     old = bytearray(data)
-    old[:16] = b"PRESSDEM-CKPT-3\0"
+    old[:16] = b"PRESSDEM-CKPT-4\0"
     rc, out, err = restart(bytes(old))
-    t.check(rc == 1 and err.strip() == f"pressdem: {damaged}: checkpoint format PRESSDEM-CKPT-3, this build reads "
-                                       "PRESSDEM-CKPT-4: continue it with the build that wrote it",
+    t.check(rc == 1 and err.strip() == f"pressdem: {damaged}: checkpoint format PRESSDEM-CKPT-4, this build reads "
+                                       "PRESSDEM-CKPT-5: continue it with the build that wrote it",
             f"a checkpoint of the previous format is refused naming both formats (status {rc}: {err.strip()!r})")
 
     # The reader by itself: resealed changes get past the checksum.
@@ -124,7 +124,7 @@ def body(t):
             "the resealed changes include refused and accepted ones (the sweep is not vacuous)")
 
     offsets = c["_offsets"]
-    id_at = offsets["inv_inertia"][0] + offsets["inv_inertia"][1] + 8  # the id array follows its count
+    id_at = offsets["id"][0]
 
     def resealed(edit):
         d = bytearray(data)
@@ -144,7 +144,7 @@ def body(t):
         "an id out of range": (put_u32(id_at, 70000), "particle id 70000 out of range 0..2"),
         "a pair record naming particle 9": (put_u32(offsets["pair_history"][0], 9),
                                             "a contact history record names no valid pair"),
-        "a position count one short": (put_u64(offsets["position"][0] - 8, 2), "positions has 2 entries, the scene 3"),
+        "a position count one short": (put_u64(offsets["position"][0] - 8, 2), "position has 2 entries, the scene 3"),
         "2^40 windows": (put_u64(windows_count_at, 1 << 40), "windows: 1099511627776 entries do not fit in the file"),
     }
     for label, (edit, message) in cases.items():
