@@ -138,7 +138,7 @@ void NeighbourList::build(const ParticleStore& particles) {
     const std::size_t histories = overlapping_entries(particles);
     for (auto* v : {&old_row_id_, &old_partner_id_, &carried_high_}) reserve_touched(*v, histories);
     for (auto* v : {&old_shear_, &carried_shear_}) reserve_touched(*v, histories);
-    reserve_touched(carried_start_, n + 2);
+    reserve_touched(carried_start_, particles.next_id + 2);
   }
   ++rebuilds_;
 }
@@ -160,7 +160,7 @@ void NeighbourList::carry_history(const ParticleStore& particles) {
   if (old_shear_.empty()) return;
   // Old pairs grouped by their lower id; the shear is stored as seen from the lower id. Pairs whose
   // lower id no longer exists go to a last group, `ids`, that no lookup reads.
-  const std::size_t ids = particles.size();
+  const std::size_t ids = particles.next_id;
   const LargeArray<std::uint32_t>& start = carried_start_;
   auto lower_id = [&](std::size_t k) {
     return std::min<std::size_t>(std::min(old_row_id_[k], old_partner_id_[k]), ids);

@@ -1,4 +1,5 @@
 add_library(pressdem_physics STATIC
+  ball_changes.cpp
   contact_history.cpp
   fill.cpp
   helicoid_sectors.cpp

@@ -18,7 +18,7 @@ std::vector<PairHistoryRecord> pair_history_records(const ParticleStore& particl
 void restore_pair_history(const ParticleStore& particles, NeighbourList& list,
                           const std::vector<PairHistoryRecord>& records) {
   // The records grouped by their lower id, each shear seen from the lower id.
-  std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> by_low(particles.size());
+  std::vector<std::vector<std::pair<std::uint32_t, Vec3>>> by_low(particles.next_id);
   for (const PairHistoryRecord& r : records) {
     const bool a_low = r.id_a < r.id_b;
     by_low[a_low ? r.id_a : r.id_b].push_back({a_low ? r.id_b : r.id_a, a_low ? r.shear : Vec3(-r.shear)});

@@ -40,12 +40,9 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
   engine.walls = std::move(walls);
   if (engine.walls.size() > kMaxWalls)
     throw std::invalid_argument("at most " + std::to_string(kMaxWalls) + " walls are supported");
-  engine.min_radius = std::numeric_limits<double>::infinity();
-  for (double r : engine.particles.radius) engine.min_radius = std::min(engine.min_radius, r);
-  if (!std::isfinite(engine.min_radius)) engine.min_radius = 0.0;
+  renew_ball_bounds(engine);
   if (engine.config.skin <= 0.0) engine.config.skin = engine.min_radius > 0.0 ? 0.2 * engine.min_radius : 1e-3;
   engine.neighbours.set_skin(engine.config.skin);
-  engine.critical_dt = scene_critical_dt(engine.config, engine.particles, engine.walls.size());
   if (engine.config.damping != DampingModel::viscous) {
     engine.config.particle_contact.viscous_ratio = 0.0;
     engine.config.wall_contact.viscous_ratio = 0.0;
@@ -133,6 +130,12 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(engine.split.block_start) + held(engine.wall_contacts.sums) + held(engine.pair_contacts.sums) + held(engine.finish_sums) +
          held(engine.wall_contacts.block_loads);
 }
+
+std::vector<std::uint32_t> Simulation::insert_balls(std::span<const NewBall> balls) {
+  return pressdem::insert_balls(*engine_, balls);
+}
+
+void Simulation::remove_balls(std::span<const std::uint32_t> ids) { pressdem::remove_balls(*engine_, ids); }
 
 SimulationState Simulation::save_state() const { return pressdem::save_state(*engine_); }
 

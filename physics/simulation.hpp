@@ -6,6 +6,7 @@
 /// The trajectory does not depend on the thread count (ARCHITECTURE.md §5).
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/large_page_allocator.hpp"
@@ -13,6 +14,7 @@
 #include "core/particle_store.hpp"
 #include "geometry/wall.hpp"
 #include "geometry/wall_broad_phase.hpp"
+#include "physics/ball_changes.hpp"
 #include "physics/contact_observer.hpp"
 #include "physics/energy_ledger.hpp"
 #include "physics/phase_times.hpp"
@@ -60,6 +62,11 @@ class Simulation {
 
   void set_observer(ContactObserver* observer) noexcept;
   void set_controller(WallController* controller) noexcept;
+
+  /// Between steps: appends the balls and returns their ids (physics/ball_changes.hpp).
+  std::vector<std::uint32_t> insert_balls(std::span<const NewBall> balls);
+  /// Between steps: removes the balls of these ids; their ids are never given again.
+  void remove_balls(std::span<const std::uint32_t> ids);
 
   SimulationState save_state() const;
   /// Continues from a saved state (instead of initialise()); the scene must have the same walls.

@@ -6,6 +6,7 @@
 
 #include "physics/contact_history.hpp"
 #include "physics/engine_state.hpp"
+#include "physics/ball_changes.hpp"
 #include "physics/neighbour_upkeep.hpp"
 #include "physics/work_split.hpp"
 
@@ -41,6 +42,7 @@ void restore_state(EngineState& engine, const SimulationState& s) {
     throw std::invalid_argument("checkpoint's pair regions are not " + std::to_string(kPairRegions) +
                                 " ascending ranges over its " + std::to_string(n) + " particles");
   engine.particles = s.particles;
+  renew_ball_bounds(engine);  // balls inserted or removed before the checkpoint
   for (std::size_t k = 0; k < engine.walls.size(); ++k) {
     engine.walls[k].motion = s.wall_motion[k];
     engine.wall_loads[k] = WallLoad{};

@@ -80,3 +80,10 @@ pressdem_add_test(physics_step_allocation
   LABELS physics
   LIBS pressdem_physics)
 set_tests_properties(physics_step_allocation PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+## Balls inserted and removed between steps (physics/ball_changes.hpp).
+pressdem_add_test(physics_ball_changes
+  SOURCES test_ball_changes.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+set_tests_properties(physics_ball_changes PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -1,0 +1,91 @@
+#include "physics/ball_changes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "physics/engine_state.hpp"
+#include "physics/neighbour_upkeep.hpp"
+#include "physics/simulation.hpp"
+#include "physics/work_split.hpp"
+
+namespace pressdem {
+
+namespace {
+
+/// The ledger's energy of ball i as the finish counts it: time-centred kinetic energy
+/// (physics/energy_ledger.hpp) with a = F/m, and the gravity potential - m g.x (J).
+struct BallEnergy {
+  double kinetic = 0.0, potential = 0.0;
+};
+BallEnergy ball_energy(const EngineState& engine, std::size_t i) {
+  const ParticleStore& p = engine.particles;
+  const double quarter_dt2 = 0.25 * engine.config.dt * engine.config.dt;
+  const Vec3 a = p.force[i] * p.inv_mass[i], alpha = p.torque[i] * p.inv_inertia[i];
+  const double kinetic = 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() - quarter_dt2 * a.squaredNorm()) +
+                         0.5 / p.inv_inertia[i] * (p.omega[i].squaredNorm() - quarter_dt2 * alpha.squaredNorm());
+  return {kinetic, -p.mass[i] * engine.config.gravity.dot(p.position[i])};
+}
+
+/// Renews what derives from the set of balls: renew_ball_bounds() and, once the engine runs, the list (histories carried by ids), the wall candidates, the pair regions (new ones
+/// when `split`, else the last region extended to the end) and the records.
+void after_ball_change(EngineState& engine, bool split) {
+  renew_ball_bounds(engine);
+  if (!engine.initialised) return;
+  engine.neighbours.build(engine.particles);
+  if (!split) {
+    engine.split.region_start.back() = static_cast<std::uint32_t>(engine.particles.size());
+    cut_blocks(engine);
+  }
+  after_list_build(engine, INFINITY, split);
+}
+
+}  // namespace
+
+void renew_ball_bounds(EngineState& engine) {
+  engine.min_radius = std::numeric_limits<double>::infinity();
+  for (double r : engine.particles.radius) engine.min_radius = std::min(engine.min_radius, r);
+  if (!std::isfinite(engine.min_radius)) engine.min_radius = 0.0;
+  engine.critical_dt = scene_critical_dt(engine.config, engine.particles, engine.walls.size());
+}
+
+std::vector<std::uint32_t> insert_balls(EngineState& engine, std::span<const NewBall> balls) {
+  for (const NewBall& b : balls)
+    if (!(b.radius > 0.0) || !std::isfinite(b.radius) || !(b.density > 0.0) || !std::isfinite(b.density) ||
+        !b.position.allFinite() || !b.velocity.allFinite() || !b.omega.allFinite())
+      throw std::invalid_argument("cannot insert a ball at (" + std::to_string(b.position.x()) + ", " +
+                                  std::to_string(b.position.y()) + ", " + std::to_string(b.position.z()) +
+                                  "): radius and density must be positive and finite, the state finite");
+  ParticleStore& p = engine.particles;
+  p.enable(OptionalField::insertion_time);
+  std::vector<std::uint32_t> ids;
+  ids.reserve(balls.size());
+  for (const NewBall& b : balls) {
+    ids.push_back(p.add(b.position, b.velocity, b.radius, b.density, b.omega));
+    const std::size_t i = p.size() - 1;
+    p.insertion_time[i] = engine.time;
+    p.force[i] = p.mass[i] * engine.config.gravity;  // free flight until its first contacts
+    const BallEnergy e = ball_energy(engine, i);
+    engine.ledger.initial_mechanical += e.kinetic;
+    engine.gravity_potential0 += e.potential;
+  }
+  after_ball_change(engine, false);
+  return ids;
+}
+
+void remove_balls(EngineState& engine, std::span<const std::uint32_t> ids) {
+  ParticleStore& p = engine.particles;
+  std::vector<BallEnergy> leaving;
+  for (std::uint32_t id : ids)
+    if (id < p.next_id && p.index_of_id[id] != kNoSlot) leaving.push_back(ball_energy(engine, p.index_of_id[id]));
+  p.remove(ids);  // throws for an absent or repeated id before anything changed
+  for (const BallEnergy& e : leaving) {
+    engine.ledger.initial_mechanical -= e.kinetic;
+    engine.gravity_potential0 -= e.potential;
+  }
+  after_ball_change(engine, true);
+}
+
+}  // namespace pressdem
