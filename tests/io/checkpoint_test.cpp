@@ -130,6 +130,37 @@ TEST_CASE("a checkpoint reads back what was written, and writes the same bytes a
   CHECK_FALSE(std::filesystem::exists(a + ".tmp"));
 }
 
+TEST_CASE("a checkpoint keeps the next id, the gaps of removed ids and the optional fields", "[io][checkpoint]") {
+  const auto dir = test::output_dir("checkpoint_optional");
+  const std::string path = (dir / "a.bin").string();
+  RunState state = sample_state();
+  ParticleStore& p = state.simulation.particles;
+  const std::uint32_t removed[] = {1};
+  p.remove(removed);
+  p.enable(OptionalField::insertion_time);
+  for (std::size_t i = 0; i < p.size(); ++i) p.insertion_time[i] = 0.5 + i;
+  state.simulation.region_start = {0, 2, 4};
+  write_checkpoint(path, state);
+  CheckpointShape shape = sample_shape();
+  shape.particles = kParticles - 1;
+  const RunState r = read_checkpoint(path, shape);
+  const ParticleStore& q = r.simulation.particles;
+  CHECK(q.next_id == kParticles);
+  CHECK(q.optional_fields == OptionalField::insertion_time);
+  REQUIRE(q.index_of_id.size() == kParticles);
+  CHECK(q.index_of_id[1] == kNoSlot);
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    CHECK(q.index_of_id[q.id[i]] == i);
+    CHECK(q.insertion_time[i] == 0.5 + i);
+  }
+  // An optional field this build does not know (bit 2 at byte 28: header, scene hash, next id).
+  std::string bytes = read_bytes(path);
+  bytes[28] = 3;
+  write_bytes(path, resealed(bytes));
+  CHECK_THROWS_WITH(read_checkpoint(path, shape),
+                    path + ": checkpoint is inconsistent (optional fields 3 are not all known to this build)");
+}
+
 TEST_CASE("every changed byte and every truncation of a checkpoint is refused naming the file",
           "[io][checkpoint]") {
   const auto dir = test::output_dir("checkpoint_damage");

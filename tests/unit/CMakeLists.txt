@@ -102,3 +102,8 @@ pressdem_add_test(unit_folder_lock
   SOURCES test_folder_lock.cpp
   LABELS unit
   LIBS pressdem_io)
+
+pressdem_add_test(unit_particle_fields
+  SOURCES test_particle_fields.cpp
+  LABELS unit
+  LIBS pressdem_core)
