@@ -2,7 +2,10 @@
 
 #include <charconv>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 
+#include "core/particle_fields.hpp"
 #include "io/atomic_file.hpp"
 
 namespace pressdem {
@@ -62,10 +65,18 @@ std::string document(const std::string& h5_file_name, const std::vector<Snapshot
       << "        <Geometry GeometryType=\"XYZ\">\n";
     data_item(o, n + " 3", "Float", 8, h5, g + "/position");
     o << "        </Geometry>\n";
-    attribute(o, "velocity", "Vector", n + " 3", "Float", 8, h5, g + "/velocity");
-    attribute(o, "omega", "Vector", n + " 3", "Float", 8, h5, g + "/omega");
-    attribute(o, "radius", "Scalar", n, "Float", 8, h5, g + "/radius");
-    attribute(o, "id", "Scalar", n, "UInt", 4, h5, g + "/id");
+    // The snapshotted fields of the manifest that every snapshot holds (position is the geometry).
+    for_each_particle_field([&](const auto& field) {
+      using T = typename std::remove_cvref_t<decltype(field)>::Element;
+      if (!(field.uses & kSnapshotted) || field.optional != 0 || std::string_view(field.name) == "position") return;
+      const std::string dataset = g + "/" + field.name;
+      if constexpr (std::is_same_v<T, Vec3>)
+        attribute(o, field.name, "Vector", n + " 3", "Float", 8, h5, dataset);
+      else if constexpr (std::is_floating_point_v<T>)
+        attribute(o, field.name, "Scalar", n, "Float", static_cast<int>(sizeof(T)), h5, dataset);
+      else if constexpr (std::is_unsigned_v<T>)
+        attribute(o, field.name, "Scalar", n, "UInt", static_cast<int>(sizeof(T)), h5, dataset);
+    });
     o << "      </Grid>\n";
   }
   o << "    </Grid>\n"

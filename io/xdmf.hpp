@@ -16,8 +16,10 @@ struct SnapshotInfo {
 };
 
 /// Writes xdmf_path: an XDMF 2 temporal collection with one Polyvertex grid per snapshot, geometry
-/// from <group>/position, attributes velocity, omega (Vector), radius, id (Scalar), and <group>/id
-/// as the vertex list (ResultsFile writes rows in id order, so id is 0..N-1).
+/// from <group>/position, as attributes the other snapshotted fields of core/particle_fields.hpp that
+/// every snapshot holds (velocity, omega as Vector; radius, id as Scalar), and <group>/id as the
+/// vertex list: rows are in id order, so id is 0..N-1 while no ball was removed (a removal leaves
+/// gaps in the ids, and the vertex list then needs a dataset of its own).
 /// h5_file_name is how the XDMF file names the HDF5 file, relative to the XDMF file's folder
 /// (normally "results.h5"). The text goes to xdmf_path + ".tmp", which is then renamed over
 /// xdmf_path, so a reader never sees half a file. Flush the results file first: every dataset named
