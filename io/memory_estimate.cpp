@@ -8,27 +8,30 @@
 #include <sstream>
 #include <thread>
 
+#include "core/particle_fields.hpp"
 #include "io/scene.hpp"
 #include "io/yaml_map.hpp"
 
 namespace pressdem {
 
-double bytes_per_ball(std::size_t walls) {
-  // Store, wall histories, wall clearances and candidates, neighbour entries (about 7 per ball:
-  // partner, row, shear, reverse slot, contact flag, record index, build buffer; a quarter of them
-  // with a 48-byte record across regions), list offsets, the list of balls with records, the cell
-  // grid (up to 4 cells per ball when it sorts by cells of one radius) and the build's cell-ordered
-  // copy (its copies of the old pairs' histories depend on how many pairs touch, and are left out);
-  // Simulation::memory_bytes() counts a running scene exactly.
+double scene_bytes_per_ball(std::size_t walls) {
+  // The particle store's fields from their manifest (core/particle_fields.hpp), then the engine's
+  // per-ball arrays outside it: the drift's reference position and clearance, wall clearances and
+  // candidates, neighbour entries (about 7 per ball: partner, row, shear, reverse slot, contact flag,
+  // record index, build buffer; a quarter of them with a 48-byte record across regions), list
+  // offsets, the list of balls with records, the cell grid (up to 4 cells per ball when it sorts by
+  // cells of one radius) and the build's cell-ordered copy (its copies of the old pairs' histories
+  // depend on how many pairs touch, and are left out); Simulation::memory_bytes() counts a running
+  // scene exactly.
   const double w = static_cast<double>(walls);
-  return 5 * 24 + 4 * 8 + 8 + 24 + 4 + kWallSlots * 32 + 4 * w + 4 + 7 * (4 + 4 + 24 + 4 + 1 + 4 + 4 + 0.25 * 48) + 12 +
-         4 + 12 + 32 + 4 * 4;
+  const double engine = 8 + 24 + 4 * w + 4 + 7 * (4 + 4 + 24 + 4 + 1 + 4 + 4 + 0.25 * 48) + 12 + 4 + 12 + 32 + 3 * 4;
+  return static_cast<double>(bytes_per_ball()) + engine;
 }
 
 MemoryEstimate estimate_memory(const Scene& scene) {
   MemoryEstimate e;
   e.balls = static_cast<double>(scene.particles.size());
-  e.bytes_per_ball = bytes_per_ball(scene.walls.size());
+  e.bytes_per_ball = scene_bytes_per_ball(scene.walls.size());
   if (scene.measure) {
     // physics/press_measurements.cpp: per thread 2 values per bin and 2 per sector, in cache lines
     const double bins = scene.measurements.bins.count();

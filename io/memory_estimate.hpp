@@ -20,7 +20,7 @@ struct MemoryEstimate {
 };
 
 /// Bytes a run holds per ball in a scene with `walls` walls.
-double bytes_per_ball(std::size_t walls);
+double scene_bytes_per_ball(std::size_t walls);
 /// The estimate of a whole scene (its balls are in scene.particles).
 MemoryEstimate estimate_memory(const Scene& scene);
 /// Bytes this machine can give: MemAvailable of /proc/meminfo, else the physical pages (sysconf).

@@ -76,7 +76,7 @@ void require_room_for(const YamlMap& m, const std::string& key, const std::strin
   std::string where = m.file();
   const YAML::Node at = m.node_of(key);
   if (at.IsDefined() && at.Mark().line >= 0) where += ":" + std::to_string(at.Mark().line + 1);
-  require_memory(balls * bytes_per_ball(scene.walls.size()), balls, machine_memory_bytes(), where + ": " + m.path(key),
+  require_memory(balls * scene_bytes_per_ball(scene.walls.size()), balls, machine_memory_bytes(), where + ": " + m.path(key),
                  found);
 }
 

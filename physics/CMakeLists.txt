@@ -1,4 +1,5 @@
 add_library(pressdem_physics STATIC
+  ball_changes.cpp
   contact_history.cpp
   contact_model_registry.cpp
   fill.cpp

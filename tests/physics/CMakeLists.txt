@@ -85,3 +85,10 @@ pressdem_add_test(physics_contact_model
   SOURCES test_contact_model.cpp
   LABELS physics
   LIBS pressdem_io)
+
+## Balls inserted and removed between steps (physics/ball_changes.hpp).
+pressdem_add_test(physics_ball_changes
+  SOURCES test_ball_changes.cpp
+  LABELS physics
+  LIBS pressdem_physics)
+set_tests_properties(physics_ball_changes PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")

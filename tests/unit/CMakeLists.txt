@@ -107,3 +107,8 @@ pressdem_add_test(unit_scene_limits
   SOURCES test_scene_limits.cpp
   LABELS unit
   LIBS pressdem_io)
+
+pressdem_add_test(unit_particle_fields
+  SOURCES test_particle_fields.cpp
+  LABELS unit
+  LIBS pressdem_core)
