@@ -3,6 +3,7 @@
 #include "core/balanced_split.hpp"
 #include "physics/flat_components.hpp"
 #include "physics/four_lanes.hpp"
+#include "physics/onset_error.hpp"
 
 #include <algorithm>
 #include <array>
@@ -149,6 +150,8 @@ void Simulation::step() {
     phase += t1 - t0;
     t0 = t1;
   };
+  if (const auto excess = travel_guard_.before_step(particles_, walls_, dt, config_.guards.max_overlap_fraction))
+    trip(excess->what, excess->suggested_dt);
   kick_drift_and_measure<true>();
   for (Wall& w : walls_) w.motion.advance(dt);
   lap(phase_times_.integration);
@@ -1320,14 +1323,14 @@ std::size_t Simulation::memory_bytes() const noexcept {
          held(block_loads_);
 }
 
-void Simulation::trip(const std::string& what) {
+void Simulation::trip(const std::string& what, double suggested_dt) {
+  const double shorter = std::isfinite(suggested_dt) ? suggested_dt : 0.5 * config_.dt;
   std::ostringstream msg;
   msg << "step " << step_ << " (t = " << time_ << " s): " << what << "; dt = " << config_.dt << " s";
   if (std::isfinite(critical_dt_))
-    msg << ", dt_crit = " << critical_dt_ << " s, suggested dt <= " << std::min(0.2 * critical_dt_, 0.5 * config_.dt)
-        << " s";
+    msg << ", dt_crit = " << critical_dt_ << " s, suggested dt <= " << std::min(0.2 * critical_dt_, shorter) << " s";
   else
-    msg << ", suggested dt <= " << 0.5 * config_.dt << " s";
+    msg << ", suggested dt <= " << shorter << " s";
   if (config_.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
   if (!warned_) std::fprintf(stderr, "warning: %s\n", msg.str().c_str());
   warned_ = true;
@@ -1362,11 +1365,14 @@ void Simulation::check_guards() {
     trip("time-centred mechanical energy went negative (" + std::string(buf) +
          "): a contact mode oscillates faster than the time step can follow (dt above the stability limit)");
   }
-  // The yardstick has a floor, the energy of one contact at 1 % overlap, so that the onset error
-  // of the first contact in a scene at rest (energy scale near zero) does not trip the guard.
+  // The yardstick has a floor, the energy of one contact at 1 % overlap, and the limit allows for the
+  // most one contact's onset can add in this step (physics/onset_error.hpp), so that the onset error
+  // of a first contact in a scene at rest (energy scale near zero) does not trip the guard.
   const double floor = 0.5 * std::max(config_.particle_contact.kn, config_.wall_contact.kn) *
                        std::pow(0.01 * min_radius_, 2);
-  if (std::abs(ledger_.residual()) > g.max_energy_residual * std::max(ledger_.scale, floor)) {
+  const double onset = contact_onset_error_bound(std::max(config_.particle_contact.kn, config_.wall_contact.kn),
+                                                 travel_guard_.approach_travel());
+  if (std::abs(ledger_.residual()) > g.max_energy_residual * std::max(ledger_.scale, floor) + onset) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", ledger_.residual(),
                   ledger_.relative_residual(), ledger_.scale);

@@ -26,6 +26,7 @@
 #include "physics/pair_batch.hpp"
 #include "physics/wall_batch.hpp"
 #include "physics/simulation_config.hpp"
+#include "physics/travel_guard.hpp"
 
 namespace pressdem {
 
@@ -223,7 +224,8 @@ class Simulation {
   template <Damping Model, bool Kick>
   void finish_balls(std::size_t begin, std::size_t end, BlockSums& sums);
   void check_guards();
-  void trip(const std::string& what);
+  /// Stops (or warns about) the run; suggested_dt (s, when finite): the guard's own suggestion.
+  void trip(const std::string& what, double suggested_dt = INFINITY);
 
   SimulationConfig config_;
   ParticleStore particles_;
@@ -315,6 +317,7 @@ class Simulation {
   double guard_kinetic_ = 0.0;
   double gravity_potential0_ = 0.0;
   OverlapRecord max_overlap_;
+  TravelGuard travel_guard_;
   PhaseTimes phase_times_;
   std::uint32_t nonfinite_id_ = UINT32_MAX;
   bool initialised_ = false;

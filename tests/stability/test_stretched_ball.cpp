@@ -16,9 +16,11 @@
 /// the resting ball is a contact-onset error of ~1e-9 J while the energy scale is ~4e-9 J (the ledger's
 /// relative residual reads 0.29 at that step); the guard's yardstick has a floor of one contact's
 /// energy at 1 % overlap (1.2e-6 J), so it does not trip on it. A cover arriving at 2 m/s makes an
-/// onset error of 1.3e-6 J against a scale of 6.5e-6 J, above that floor, and the default guard stops
-/// the run at step 3 although the run's residual ends at 6e-4 (the [!mayfail] case); that run lifts
-/// the limit to 0.5.
+/// onset error of 1.35e-6 J against a scale of 6.5e-6 J, above that floor; the guard's limit also
+/// allows for the most one contact onset can add in the step, kn a^2 / 8 with a the step's largest
+/// approach (physics/onset_error.hpp; here a = 2 m/s dt = 91 um, 2.1e-6 J), so it lets the touch pass
+/// (the run's residual ends at 6e-4). The stretched-ball run with that cover lifts the limit to 0.5
+/// all the same, so that only the overlap guard can stop it.
 #include <catch2/catch.hpp>
 
 #include "stability_support.hpp"
@@ -189,13 +191,16 @@ TEST_CASE("the default energy-residual guard does not trip on the cover's first 
 }
 
 TEST_CASE("contract: the default residual guard lets a cover arriving at 2 m/s touch a resting ball",
-          "[stability][!mayfail]") {
-  // Fails today: stopped at step 3 by the energy-residual guard (onset error -1.35e-6 J against a scale
-  // of 6.5e-6 J; floor 1.2e-6 J). With the limit lifted the run's final residual is 6e-4.
+          "[stability]") {
+  // Before the onset allowance: stopped at step 3 by the energy-residual guard (onset error -1.35e-6 J
+  // against a scale of 6.5e-6 J; floor 1.2e-6 J). With the limit lifted the run's final residual is 6e-4.
   single_thread();
   Squeeze s = squeeze(45.0 * pi / 180.0, 0.1, 2.0);
   Simulation sim(s.config, s.particles, s.walls);
   const Outcome o = run_bounded(sim, 200);
   STABILITY_INFO(o.describe());
   CHECK_FALSE(contains(o.guard, "energy residual"));
+  CHECK(o.steps > 20);             // well past the touch (step 3); the overlap guard stops it at ~26
+  CHECK(o.worst_residual > 0.05);  // the ledger does see the onset
+  CHECK(o.final_residual < 0.01);
 }

@@ -4,12 +4,13 @@
 /// overlap, deeper than the thread is thick, so with the reference stiffness the run must be stopped
 /// by the overlap guard; with kn = 1e6 N/m (and the automatic dt) the ball bounces back.
 ///
-/// Finding (the [!mayfail] case): with the automatic dt (0.2 dt_crit = 45 us) the ball travels
-/// 2.27 mm = 0.65 R per step, and the overlap guard, checked after each step, sees overlaps anywhere
-/// between 0.5 and 1.15 R at the tripping step: for some start heights the ball's centre is already
-/// inside the 90 deg thread (or through the zero-thickness helicoid) when the run stops, and the
-/// suggested dt is the dt in use. With a step such that v dt <= 0.1 R the guard stops every phase
-/// with the centre outside.
+/// With the automatic dt (0.2 dt_crit = 45 us) the ball travels 2.27 mm = 0.65 R per step, and the
+/// overlap guard, checked after each step, would see overlaps anywhere between 0.5 and 1.15 R at the
+/// tripping step: for some start heights the ball's centre would already be inside the 90 deg thread
+/// (or through the zero-thickness helicoid). The travel guard (physics/travel_guard.hpp) stops such a
+/// run before its first step: no ball may travel (1 - guards.max_overlap_fraction) R = 0.5 R or more
+/// relative to the walls in a step. With a step such that v dt <= 0.1 R the overlap guard stops every
+/// phase with the centre outside.
 #include <catch2/catch.hpp>
 
 #include "stability_support.hpp"
@@ -155,11 +156,10 @@ TEST_CASE("50 m/s with kn = ks = 1e6 N/m and the automatic dt: the ball bounces 
 }
 
 TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before it is inside the thread",
-          "[stability][!mayfail]") {
-  // Fails today for start phase 4/8: beta = 90 deg stops with overlap 1.03 R, the centre inside the
-  // thread; beta = 0 stops with the centre 0.03 R through the helicoid (the unsigned distance then
-  // reads an overlap of 0.97 R and pushes the ball out on the far side). For every phase the
-  // suggested dt is the dt in use (0.2 dt_crit).
+          "[stability]") {
+  // Before the travel guard, start phase 4/8 stopped with overlap 1.03 R (beta = 90 deg), the centre
+  // inside the thread, or with the centre 0.03 R through the helicoid (beta = 0; the unsigned distance
+  // then read an overlap of 0.97 R and pushed the ball out on the far side).
   single_thread();
   const double beta_deg = GENERATE(90.0, 0.0);
   const double beta = beta_deg * pi / 180.0;
@@ -168,6 +168,7 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
     DYNAMIC_SECTION("beta " << beta_deg << " deg, start phase " << phase << "/8 of a step") {
       Shot s = shot(beta, 0.010 + phase * 0.125 * step_travel);
       Simulation sim(s.config, s.particles, s.walls);
+      const Vec3 x0 = s.particles.position[0];
       const Outcome o = run_bounded(sim, 2000);
       const Vec3 x = sim.particles().position[0];
       STABILITY_INFO(o.describe());
@@ -176,12 +177,21 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
       CHECK_FALSE(inside_thread(sim.walls()[kWorm], x));
       CHECK_FALSE(through_front_face(x, beta));
       CHECK(sim.max_overlap_fraction() < 1.0);
-      // The suggestion should be a step that resolves the approach, not the step in use.
-      CHECK_FALSE(contains(o.guard, "suggested dt <= " + [&] {
-        std::ostringstream t;
-        t << s.config.dt;
-        return t.str();
-      }()));
+      // The travel guard, before the first step: the ball named with its start position and speed.
+      CHECK(o.steps == 0);
+      CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at (" + [&] {
+        char b[96];
+        std::snprintf(b, sizeof b, "%.6g, %.6g, %.6g", x0.x(), x0.y(), x0.z());
+        return std::string(b);
+      }() + ") moving at 50 m/s travels 0.002265 m relative to the walls in one step"));
+      CHECK(contains(o.guard, "0.647 of its radius 0.0035 m, more than 1 - guards.max_overlap_fraction = 0.5"));
+      CHECK(contains(o.guard, "it could pass through a thread or cover within the step"));
+      // The suggestion resolves the approach: at it the ball travels half its limit, 0.25 R.
+      const auto at = o.guard.find("suggested dt <= ");
+      REQUIRE(at != std::string::npos);
+      const double suggested = std::stod(o.guard.substr(at + 16));
+      CHECK(suggested < s.config.dt);
+      CHECK(kSpeed * suggested == Approx(0.25 * kRadius).epsilon(1e-3));
     }
   }
 }

@@ -1,0 +1,74 @@
+#include "physics/travel_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace pressdem {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+
+std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, const std::vector<Wall>& walls, double dt,
+                                                     double max_overlap_fraction) {
+  double wall_speed = 0.0;  // m/s, of the fastest wall surface point
+  for (const Wall& w : walls)
+    wall_speed = std::max(wall_speed, std::abs(w.motion.angular_velocity) * w.spin_radius() + w.motion.velocity.norm());
+  const std::size_t n = p.size();
+  if (n == 0) {
+    approach_travel_ = wall_speed * dt;
+    return std::nullopt;
+  }
+  // The drift velocity of the step, v + dt/2 F/m, as the step itself computes it. Largest speed^2
+  // and largest speed^2 / R^2 over the balls (one pass, vectorisable).
+  const double half_dt = 0.5 * dt;
+  const double* v = p.velocity.front().data();
+  const double* f = p.force.front().data();
+  const double* inv_mass = p.inv_mass.data();
+  const double* radius = p.radius.data();
+  double speed2 = 0.0, rate2 = 0.0;
+#pragma omp simd reduction(max : speed2, rate2)
+  for (std::size_t i = 0; i < n; ++i) {
+    double s2 = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double u = v[3 * i + c] + half_dt * inv_mass[i] * f[3 * i + c];
+      s2 += u * u;
+    }
+    speed2 = std::max(speed2, s2);
+    rate2 = std::max(rate2, s2 / (radius[i] * radius[i]));
+  }
+  const double ball_speed = std::sqrt(speed2);
+  approach_travel_ = (ball_speed + std::max(ball_speed, wall_speed)) * dt;
+  const double g = max_overlap_fraction;
+  if (!(g < 1.0)) return std::nullopt;
+  // Travel / R of the worst ball is at most sqrt(rate2) dt + wall_speed dt / R_min: below 1 - g, no ball
+  // can be too fast and the exact pass below is skipped (the common case).
+  double min_radius = radius[0];
+  for (std::size_t i = 1; i < n; ++i) min_radius = std::min(min_radius, radius[i]);
+  const double limit = 1.0 - g;
+  if (!(std::sqrt(rate2) * dt + wall_speed * dt / min_radius > limit)) return std::nullopt;
+
+  std::size_t worst = n;
+  double worst_ratio = limit, worst_travel = 0.0, worst_speed = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 u = p.velocity[i] + half_dt * p.inv_mass[i] * p.force[i];
+    const double travel = (u.norm() + wall_speed) * dt;
+    if (travel / p.radius[i] > worst_ratio) {
+      worst = i;
+      worst_ratio = travel / p.radius[i];
+      worst_travel = travel;
+      worst_speed = u.norm();
+    }
+  }
+  if (worst == n) return std::nullopt;
+  const Vec3& x = p.position[worst];
+  char buf[480];
+  std::snprintf(buf, sizeof buf,
+                "particle %u at (%.6g, %.6g, %.6g) moving at %.4g m/s travels %.4g m relative to the walls in "
+                "one step (walls up to %.4g m/s), %.3g of its radius %.4g m, more than 1 - "
+                "guards.max_overlap_fraction = %.3g: it could pass through a thread or cover within the step",
+                p.id[worst], x.x(), x.y(), x.z(), worst_speed, worst_travel, wall_speed, worst_ratio, p.radius[worst],
+                limit);
+  return TravelExcess{buf, 0.5 * dt * limit / worst_ratio};
+}
+
+}  // namespace pressdem
