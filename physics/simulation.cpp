@@ -150,7 +150,7 @@ void Simulation::step() {
     phase += t1 - t0;
     t0 = t1;
   };
-  if (const auto excess = travel_guard_.before_step(particles_, walls_, dt, config_.guards.max_overlap_fraction))
+  if (const auto excess = travel_guard_.before_step(particles_, walls_, dt, config_.guards.max_overlap_fraction, min_radius_))
     trip(excess->what, excess->suggested_dt);
   kick_drift_and_measure<true>();
   for (Wall& w : walls_) w.motion.advance(dt);

@@ -9,7 +9,7 @@ namespace pressdem {
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, const std::vector<Wall>& walls, double dt,
-                                                     double max_overlap_fraction) {
+                                                     double max_overlap_fraction, double min_radius) {
   double wall_speed = 0.0;  // m/s, of the fastest wall surface point
   for (const Wall& w : walls)
     wall_speed = std::max(wall_speed, std::abs(w.motion.angular_velocity) * w.spin_radius() + w.motion.velocity.norm());
@@ -18,34 +18,28 @@ std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, con
     approach_travel_ = wall_speed * dt;
     return std::nullopt;
   }
-  // The drift velocity of the step, v + dt/2 F/m, as the step itself computes it. Largest speed^2
-  // and largest speed^2 / R^2 over the balls (one pass, vectorisable).
+  // The largest drift speed^2 of the step, |v + dt/2 F/m|^2 as the step itself computes it: one
+  // vectorised pass over velocities, forces and inverse masses.
   const double half_dt = 0.5 * dt;
   const double* v = p.velocity.front().data();
   const double* f = p.force.front().data();
   const double* inv_mass = p.inv_mass.data();
-  const double* radius = p.radius.data();
-  double speed2 = 0.0, rate2 = 0.0;
-#pragma omp simd reduction(max : speed2, rate2)
+  double speed2 = 0.0;
+#pragma omp simd reduction(max : speed2)
   for (std::size_t i = 0; i < n; ++i) {
-    double s2 = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double u = v[3 * i + c] + half_dt * inv_mass[i] * f[3 * i + c];
-      s2 += u * u;
-    }
-    speed2 = std::max(speed2, s2);
-    rate2 = std::max(rate2, s2 / (radius[i] * radius[i]));
+    const double ux = v[3 * i] + half_dt * inv_mass[i] * f[3 * i];
+    const double uy = v[3 * i + 1] + half_dt * inv_mass[i] * f[3 * i + 1];
+    const double uz = v[3 * i + 2] + half_dt * inv_mass[i] * f[3 * i + 2];
+    speed2 = std::max(speed2, ux * ux + uy * uy + uz * uz);
   }
   const double ball_speed = std::sqrt(speed2);
   approach_travel_ = (ball_speed + std::max(ball_speed, wall_speed)) * dt;
   const double g = max_overlap_fraction;
   if (!(g < 1.0)) return std::nullopt;
-  // Travel / R of the worst ball is at most sqrt(rate2) dt + wall_speed dt / R_min: below 1 - g, no ball
-  // can be too fast and the exact pass below is skipped (the common case).
-  double min_radius = radius[0];
-  for (std::size_t i = 1; i < n; ++i) min_radius = std::min(min_radius, radius[i]);
+  // Every ball travels at most (ball_speed + wall_speed) dt: below (1 - g) times the smallest radius,
+  // none is too fast and the exact pass below is skipped (the common case).
   const double limit = 1.0 - g;
-  if (!(std::sqrt(rate2) * dt + wall_speed * dt / min_radius > limit)) return std::nullopt;
+  if (!((ball_speed + wall_speed) * dt > limit * min_radius)) return std::nullopt;
 
   std::size_t worst = n;
   double worst_ratio = limit, worst_travel = 0.0, worst_speed = 0.0;

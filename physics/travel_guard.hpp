@@ -30,10 +30,10 @@ struct TravelExcess {
 class TravelGuard {
  public:
   /// Checks the step of length dt (s) about to be taken from the current state (velocities and
-  /// forces of the last step); remembers approach_travel(). Returns the excess of the ball that
-  /// travels farthest beyond its limit, if any.
+  /// forces of the last step); min_radius: the smallest ball radius (m). Remembers approach_travel().
+  /// Returns the excess of the ball that travels farthest beyond its limit, if any.
   std::optional<TravelExcess> before_step(const ParticleStore& particles, const std::vector<Wall>& walls, double dt,
-                                          double max_overlap_fraction);
+                                          double max_overlap_fraction, double min_radius);
 
   /// Largest distance (m) by which two contact partners (two balls, or a ball and a wall) can
   /// approach each other in the step last checked: (v_max + max(v_max, wall speed)) dt.
