@@ -25,4 +25,26 @@ inline double critical_time_step(double min_mass, double kn, double ks, ContactM
   return 2.0 / std::sqrt(omega2) * (std::sqrt(1.0 + z * z) - z);
 }
 
+/// Most bodies (balls of radius >= r_min, or walls) that can touch one ball of radius <= r_max at
+/// once: 12 for equal balls (the kissing number); otherwise the solid-angle bound, each partner
+/// taking a cap of half-angle asin(r_min / (r_max + r_min)) of the ball's directions, 2 / (1 - cos)
+/// caps at most (a wall takes a hemisphere, more than any ball).
+inline int max_touching_partners(double r_min, double r_max) {
+  if (!(r_max > r_min)) return 12;
+  const double s = r_min / (r_max + r_min);
+  return static_cast<int>(2.0 / (1.0 - std::sqrt(1.0 - s * s)));
+}
+
+/// Critical time step of a packed bed: the bound of critical_time_step() over every arrangement in
+/// which a ball holds up to `partners` contacts at once, all sticking. The stiffness matrix is the sum
+/// of one positive semi-definite term per contact, each with its own largest omega^2 (the single-pair
+/// modes above), so in mass-scaled coordinates omega_max^2 <= max over balls of the sum of its
+/// contacts' omega^2 <= partners * (the stiffest single-contact omega^2): dt_crit / sqrt(partners).
+/// A ball with several sticking contacts does oscillate faster than one pair: four contacts about an
+/// axis, all balls turning alike, give omega^2 = 20 ks / m against the pair's 7 ks / m.
+inline double packed_critical_time_step(double min_mass, double kn, double ks, ContactModes modes, int partners,
+                                        double viscous_ratio = 0.0) {
+  return critical_time_step(min_mass / std::max(partners, 1), kn, ks, modes, viscous_ratio);
+}
+
 }  // namespace pressdem

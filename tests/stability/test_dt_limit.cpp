@@ -18,6 +18,7 @@
 #include <iomanip>
 
 #include "bed_scene.hpp"
+#include "core/time_step.hpp"
 #include "io/scene.hpp"
 #include "io/yaml_map.hpp"
 
@@ -101,7 +102,8 @@ TEST_CASE("contract: 0.9 dt_crit with the default guards runs to the end with re
           "[stability][!mayfail]") {
   // Fails today: the energy-residual guard (0.05) stops the bed at step ~129, the first floor
   // impacts, on contact-onset error (residual -4.1e-6 J of a 7.2e-5 J scale); with the guard lifted
-  // the worst residual is 0.093. At 0.2 dt_crit the same bed stays under 0.5 %.
+  // the worst residual is 0.093. At 0.2 dt_crit the same bed stays under 0.5 %. With the packed-bed
+  // bound as dt_crit it holds (the design case below: 0.0074); that changes every scene's step.
   single_thread();
   Simulation sim = bed(0.9);
   const Outcome o = run_bounded(sim, kSteps, inside_bed());
@@ -180,7 +182,9 @@ TEST_CASE("contract: below dt_crit the bed is stable", "[stability][!mayfail]") 
   // stiffer rotational modes (4 contacts about an axis: omega^2 = 20 ks / m against the pair's
   // 7 ks / m, limit 0.59 dt_crit). Measured: the reference bed comes to rest at 0.5 dt_crit but keeps
   // chattering (up to 2 cm/s, 8 rad/s) from 0.6 dt_crit on; the sticking bed (mu = 10) diverges from
-  // 0.7 dt_crit on. Both step sizes are accepted by the scene reader without force_dt.
+  // 0.7 dt_crit on. Both step sizes are accepted by the scene reader without force_dt. With the
+  // packed-bed bound as dt_crit (0.289 of today's) it holds once the runs last 1.7 s, as 12000 steps
+  // do at today's 0.9 dt_crit (the design case below).
   single_thread();
   SECTION("mu = 0.1 at 0.9 dt_crit comes to rest as at 0.5 dt_crit") {
     Simulation sim = bed(0.9, 0.1, 1e9);
@@ -244,5 +248,50 @@ TEST_CASE("scene file: time.dt above dt_crit is refused unless forced, and a for
     CHECK(a.steps == b.steps);
     CHECK(a.guard == b.guard);  // same scene, bit for bit
     CHECK(a.finite);
+  }
+}
+
+TEST_CASE("design: the packed-bed limit (core/time_step.hpp) is dt_crit / sqrt(12) for equal balls", "[stability]") {
+  // Not yet the scene's dt_crit (that would change every scene's dt_fraction step, the okb1 reference
+  // included): the bound the two contracts above need, checked here on the same bed.
+  const ContactModes both{true, true};
+  CHECK(max_touching_partners(kRadius, kRadius) == 12);
+  // Partners of radius 1 around a ball of radius 2: caps of half-angle asin(1/3), 2 / (1 - sqrt(8/9)) = 34.97.
+  CHECK(max_touching_partners(1.0, 2.0) == 34);
+  const double packed = packed_critical_time_step(kMass, kStiffness, kStiffness, both, 12);
+  CHECK(packed == Approx(2.0 / std::sqrt(84.0 * kStiffness / kMass)).epsilon(1e-12));
+  CHECK(packed == Approx(bed_dt_crit() / std::sqrt(12.0)).epsilon(1e-12));
+}
+
+TEST_CASE("design: at 0.9 of the packed-bed limit the bed meets both dt contracts", "[stability]") {
+  // Measured on this bed for 1.7 s (guards lifted): mu = 0.1 comes to rest up to 0.50 dt_crit and keeps
+  // chattering from 0.6 on; mu = 10 stays bounded up to 0.60 and diverges from 0.65 on. The packed-bed
+  // bound, 0.289 dt_crit, holds them with a margin of about 2 (the bed's balls hold fewer than 12
+  // contacts). The worst residual with the default guards over 12000 steps: 0.0051 at 0.69 of the
+  // bound (today's default step, 0.2 dt_crit), 0.0074 at 0.9, 0.0088 at 1.0.
+  single_thread();
+  const double fraction = 0.9 / std::sqrt(12.0);  // of the bed's dt_crit
+  SECTION("mu = 0.1 comes to rest within 1.7 s") {
+    Simulation sim = bed(fraction, 0.1, 1e9);
+    const Outcome o = run_bounded(sim, static_cast<std::uint64_t>(1.7 / sim.config().dt), inside_bed());
+    STABILITY_INFO(o.describe() << "; max speed at the end " << max_speed(sim) << " m/s");
+    CHECK_FALSE(o.tripped);
+    CHECK(o.escaped.empty());
+    CHECK(max_speed(sim) < 1e-6);
+  }
+  SECTION("mu = 10 stays bounded for 1.7 s") {
+    Simulation sim = bed(fraction, 10.0, 1e9);
+    const Outcome o = run_bounded(sim, static_cast<std::uint64_t>(1.7 / sim.config().dt), inside_bed());
+    STABILITY_INFO(o.describe() << "; max speed at the end " << max_speed(sim) << " m/s");
+    CHECK_FALSE(o.tripped);
+    CHECK(o.worst_residual < 0.05);
+    CHECK(max_speed(sim) < 1e-3);
+  }
+  SECTION("mu = 0.1 with the default guards: 12000 steps, residual < 1 %") {
+    Simulation sim = bed(fraction);
+    const Outcome o = run_bounded(sim, kSteps, inside_bed());
+    STABILITY_INFO(o.describe());
+    CHECK_FALSE(o.tripped);
+    CHECK(o.worst_residual < 0.01);
   }
 }
