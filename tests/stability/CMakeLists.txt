@@ -1,8 +1,10 @@
 ## Stability tests (label `stability`): time step around dt_crit, stiff contacts, a fast worm, the
-## paper's "stretched" balls, initial overlaps and a 50 m/s impact on the thread. Each run is bounded
-## in steps and either stays bounded or is stopped by a guard whose message the test checks. Cases
-## tagged [!mayfail] state a contract the engine does not meet yet: they print their failures but do
-## not fail the suite. One OpenMP thread each (the stability set takes a few seconds in all).
+## paper's "stretched" balls, initial overlaps, a 50 m/s impact on the thread and the travel guard.
+## Each run is bounded in steps and either stays bounded or is stopped by a guard whose message the
+## test checks. Cases tagged [!mayfail] state a contract the engine does not meet yet (the two dt
+## contracts of test_dt_limit.cpp, which need the packed-bed bound as dt_crit: docs/accuracy.md):
+## they print their failures but do not fail the suite. One OpenMP thread each (the stability set
+## takes a few seconds in all).
 set(stability_env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 
 foreach(name dt_limit stiff_contacts fast_worm stretched_ball initial_overlap worm_impact travel_guard)
