@@ -2,7 +2,7 @@
 /// allowance (physics/onset_error.hpp) on the smallest scenes: one reference ball and a plane wall
 /// (the floor z = 0, or a plate facing -z above the ball), no gravity, no damping.
 ///
-/// No ball may travel (1 - guards.max_overlap_fraction) R or more relative to the walls in a step:
+/// No ball may travel more than (1 - guards.max_overlap_fraction) R relative to the walls in a step:
 /// its drift velocity v + dt/2 F/m times dt, plus the fastest wall surface's displacement. The guard
 /// checks before every step, so a ball that is too fast is stopped before it moves.
 #include <catch2/catch.hpp>

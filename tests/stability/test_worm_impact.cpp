@@ -8,7 +8,7 @@
 /// overlap guard, checked after each step, would see overlaps anywhere between 0.5 and 1.15 R at the
 /// tripping step: for some start heights the ball's centre would already be inside the 90 deg thread
 /// (or through the zero-thickness helicoid). The travel guard (physics/travel_guard.hpp) stops such a
-/// run before its first step: no ball may travel (1 - guards.max_overlap_fraction) R = 0.5 R or more
+/// run before its first step: no ball may travel more than (1 - guards.max_overlap_fraction) R = 0.5 R
 /// relative to the walls in a step. With a step such that v dt <= 0.1 R the overlap guard stops every
 /// phase with the centre outside.
 #include <catch2/catch.hpp>
