@@ -145,6 +145,12 @@ TEST_CASE("a dense pack's step loop allocates nothing and faults no page of its 
   CHECK(sim.neighbours().rebuild_count() - rebuilds >= 5);
   CHECK(allocations == 0);
   // A stray fault now and then, at a step without a list build (1 run in about 10 here): the
-  // kernel's own work on the process's pages, which no step's code can avoid.
+  // kernel's own work on the process's pages, which no step's code can avoid. Under a sanitizer its
+  // shadow memory is faulted in as the step first touches each page of ours: those faults are the
+  // runtime's (TSan: 111 here), so only the allocation count is checked there.
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   CHECK(faulted <= 3);
+#else
+  WARN("pages faulted in under the sanitizer (not checked): " << faulted);
+#endif
 }
