@@ -60,8 +60,10 @@ for w in "${what[@]}"; do
     asan)
       configure build-asan address,undefined
       cmake --build build-asan -j "$jobs"
+      # regression_bench_alternate times bench/bed_throughput, which DEM_ENABLE_BENCH=OFF leaves out.
       (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-         OMP_WAIT_POLICY=passive ctest -j "$jobs" -LE validation --output-on-failure) || status=1
+         OMP_WAIT_POLICY=passive ctest -j "$jobs" -LE validation -E '^regression_bench_alternate$' \
+         --output-on-failure) || status=1
       ;;
     tsan)
       libomp=$(find_libomp)
