@@ -24,14 +24,16 @@ if command -v ccache > /dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 
-# -O1 with debug information: readable stacks at a bearable speed. -march=native keeps the engine's
-# AVX2 / AVX-512 paths in (the Release build's), which a plain RelWithDebInfo build would leave out.
+# -O2 with debug information (RelWithDebInfo's level): readable stacks at a bearable speed. Not -O1:
+# g++ contracts a * b + c into one FMA only from -O2 (-fexpensive-optimizations), and the per-ball
+# loops' plain tails must round as their explicit-FMA vector parts do (physics_ball_lanes checks it
+# to the bit). -march=native keeps the engine's AVX2 / AVX-512 paths in, as in the Release build.
 configure() {  # folder sanitizers [more cmake arguments]
   local folder=$1 sanitizers=$2
   shift 2
   cmake -S . -B "$folder" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g -march=native -fno-math-errno -fno-trapping-math" \
-    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g -march=native -fno-math-errno -fno-trapping-math" \
+    "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g" \
     -DDEM_SANITIZE="$sanitizers" -DDEM_ENABLE_BENCH=OFF "${launcher[@]}" "$@" > /dev/null
 }
 
