@@ -16,6 +16,7 @@ add_library(pressdem_physics STATIC
   simulation_state.cpp
   stability_guards.cpp
   step_schedule.cpp
+  travel_guard.cpp
   wall_contacts.cpp
   work_split.cpp
 )

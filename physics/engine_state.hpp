@@ -26,6 +26,7 @@
 #include "physics/wall_contacts.hpp"
 #include "physics/wall_load.hpp"
 #include "physics/work_split.hpp"
+#include "physics/travel_guard.hpp"
 
 namespace pressdem {
 
@@ -82,6 +83,7 @@ struct EngineState {
   double guard_kinetic = 0.0;
   double gravity_potential0 = 0.0;
   OverlapRecord max_overlap;
+  TravelGuard travel_guard;  ///< checked before each step (physics/travel_guard.hpp)
   std::uint32_t nonfinite_id = UINT32_MAX;
 
   PhaseTimes phase_times;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "physics/engine_state.hpp"
+#include "physics/onset_error.hpp"
 
 namespace pressdem {
 
@@ -19,15 +20,16 @@ std::string format_vec(const Vec3& x) {
 }
 
 /// Throws GuardTripped (action stop) or warns once (action warn) with the step, the time, dt and a
-/// suggested dt.
-void trip(EngineState& engine, const std::string& what) {
+/// suggested dt; suggested_dt (s, when finite): the guard's own suggestion.
+void trip(EngineState& engine, const std::string& what, double suggested_dt = INFINITY) {
+  const double shorter = std::isfinite(suggested_dt) ? suggested_dt : 0.5 * engine.config.dt;
   std::ostringstream msg;
   msg << "step " << engine.step << " (t = " << engine.time << " s): " << what << "; dt = " << engine.config.dt << " s";
   if (std::isfinite(engine.critical_dt))
     msg << ", dt_crit = " << engine.critical_dt << " s, suggested dt <= "
-        << std::min(0.2 * engine.critical_dt, 0.5 * engine.config.dt) << " s";
+        << std::min(0.2 * engine.critical_dt, shorter) << " s";
   else
-    msg << ", suggested dt <= " << 0.5 * engine.config.dt << " s";
+    msg << ", suggested dt <= " << shorter << " s";
   if (engine.config.guards.action == GuardAction::stop) throw GuardTripped(msg.str());
   if (!engine.warned) std::fprintf(stderr, "warning: %s\n", msg.str().c_str());
   engine.warned = true;
@@ -65,16 +67,25 @@ void check_guards(EngineState& engine) {
                      "): a contact mode oscillates faster than the time step can follow (dt above the stability "
                      "limit)");
   }
-  // The yardstick has a floor, the energy of one contact at 1 % overlap, so that the onset error
-  // of the first contact in a scene at rest (energy scale near zero) does not trip the guard.
+  // The yardstick has a floor, the energy of one contact at 1 % overlap, and the limit allows for the
+  // most one contact's onset can add in this step (physics/onset_error.hpp), so that the onset error
+  // of a first contact in a scene at rest (energy scale near zero) does not trip the guard.
   const double floor = 0.5 * std::max(engine.config.particle_contact.kn, engine.config.wall_contact.kn) *
                        std::pow(0.01 * engine.min_radius, 2);
-  if (std::abs(ledger.residual()) > g.max_energy_residual * std::max(ledger.scale, floor)) {
+  const double onset = contact_onset_error_bound(
+      std::max(engine.config.particle_contact.kn, engine.config.wall_contact.kn), engine.travel_guard.approach_travel());
+  if (std::abs(ledger.residual()) > g.max_energy_residual * std::max(ledger.scale, floor) + onset) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "energy residual %.4g J is %.3g of the energy scale %.4g J", ledger.residual(),
                   ledger.relative_residual(), ledger.scale);
     trip(engine, std::string(buf) + ", above guards.max_energy_residual = " + std::to_string(g.max_energy_residual));
   }
+}
+
+void check_travel(EngineState& engine) {
+  if (const auto excess = engine.travel_guard.before_step(engine.particles, engine.walls, engine.config.dt,
+                                                          engine.config.guards.max_overlap_fraction, engine.min_radius))
+    trip(engine, excess->what, excess->suggested_dt);
 }
 
 }  // namespace pressdem

@@ -312,7 +312,7 @@ TEST_CASE("the memory check names the key, what is needed and what the machine h
 
 TEST_CASE("a block asking for more balls than memory holds is refused before it allocates", "[unit][scene][memory]") {
   // 879 bytes per ball with tiny_press's 5 walls (4e9 balls: 3.27e3 GiB), 883 with tiny_box's 6 (1e12: 8.22e5 GiB)
-  CHECK(bytes_per_ball(5) == 879.0);
+  CHECK(scene_bytes_per_ball(5) == 879.0);
   const std::string lattice = tiny_press_with(
       "  - structured_fill:\n",
       "  - lattice: {origin: [0, 0.02, 0.2], counts: [1000, 1000, 4000], spacing: 0.01, radius: 0.0035}\n"
@@ -349,7 +349,7 @@ TEST_CASE("check's memory estimate is the one the reader uses", "[unit][scene][m
   const Scene s = parse_scene(read_text("configs/tiny_press.yaml"), "tiny_press.yaml");
   const MemoryEstimate m = estimate_memory(s);
   CHECK(m.balls == static_cast<double>(s.particles.size()));
-  CHECK(m.bytes_per_ball == bytes_per_ball(s.walls.size()));
+  CHECK(m.bytes_per_ball == scene_bytes_per_ball(s.walls.size()));
   CHECK(m.total() == m.balls * m.bytes_per_ball + m.measurement_bytes);
   CHECK(m.measurement_bytes > 0.0);  // 8 axial bins, 12 helicoid sectors
 }
