@@ -21,7 +21,7 @@ struct RunInfo {
   std::string git_commit;      ///< attribute git_commit
   std::string scene_text;      ///< the scene file as read (attribute scene)
   int threads = 1;             ///< OpenMP threads (attribute threads)
-  std::string start_time;      ///< ISO 8601, e.g. "2026-12-13T21:54:58Z" (attribute start_time)
+  std::string start_time;      ///< ISO 8601 UTC, YYYY-MM-DDThh:mm:ssZ (attribute start_time)
 };
 
 /// Writer of one results file. Time series and per-window rows are buffered in memory and written

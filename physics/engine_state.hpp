@@ -35,6 +35,7 @@ struct PositionSums {
   double potential = 0;  ///< - sum m g.x (J)
   double probe = 0;      ///< sum of the coordinates: not finite as soon as one is not (m)
   double moved2 = 0;     ///< largest squared displacement since the list build (m^2)
+  double speed2 = 0;     ///< largest squared drift speed |v + dt/2 F/m|^2 of the step (m^2/s^2)
 };
 
 /// The largest overlap of a step, for the guard.
@@ -58,6 +59,7 @@ struct EngineState {
   // The drift's sums (physics/integrator.hpp).
   std::vector<PositionSums> position_sums;     ///< per block, of the current positions
   double largest_move2 = INFINITY;             ///< m^2, see kick_drift_and_measure()
+  double drift_speed2 = 0.0;                   ///< m^2/s^2: largest squared drift speed of the step
   double drift_potential = 0.0;                ///< - sum m g.x of the current positions (J)
   bool positions_finite = true;                ///< every coordinate of the current positions is finite
   std::vector<BlockSums> finish_sums;          ///< the finish's sums, per block

@@ -24,7 +24,7 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
   const double g[3] = {engine.config.gravity.x(), engine.config.gravity.y(), engine.config.gravity.z()};
   const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(engine.particles);
   const double* const reference = Built ? engine.neighbours.reference_position.front().data() : nullptr;
-  double potential = 0, probe = 0, moved2 = 0;
+  double potential = 0, probe = 0, moved2 = 0, speed2 = 0;
   std::size_t first = begin;  // of the balls the plain loop below takes
 #if defined(__AVX512F__)
   // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
@@ -32,6 +32,7 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
   {
     const flat::Triple gravity = flat::repeat(g);
     __m512d height8 = _mm512_setzero_pd(), probe8 = _mm512_setzero_pd(), moved8 = _mm512_setzero_pd();
+    __m512d speed8 = _mm512_setzero_pd();
     for (; first + 8 <= end; first += 8) {
       const std::size_t i = first;
       const std::size_t c0 = 3 * i;
@@ -49,6 +50,10 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
         flat::store(velocity + c0, v);
         flat::store(omega + c0, w);
         flat::store(position + c0, x);
+        const flat::Triple vc = flat::by_component(v);
+        const __m512d u2 = _mm512_fmadd_pd(vc.part[2], vc.part[2],
+                                           _mm512_fmadd_pd(vc.part[1], vc.part[1], _mm512_mul_pd(vc.part[0], vc.part[0])));
+        speed8 = _mm512_maskz_max_pd(0xff, u2, speed8);
       }
       const flat::Triple zero{{_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}};
       flat::store(force + c0, zero);
@@ -71,12 +76,14 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
     potential = -flat::sum(height8);
     probe = flat::sum(probe8);
     moved2 = flat::largest(moved8);
+    speed2 = flat::largest(speed8);
   }
 #elif defined(__AVX2__) && !defined(__AVX512F__)
   // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
   {
     const four::Flat gravity = four::repeat(g);
     __m256d height4 = _mm256_setzero_pd(), probe4 = _mm256_setzero_pd(), moved4 = _mm256_setzero_pd();
+    __m256d speed4 = _mm256_setzero_pd();
     for (; first + 4 <= end; first += 4) {
       const std::size_t i = first;
       const std::size_t c0 = 3 * i;
@@ -94,6 +101,9 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
         four::store(velocity + c0, v);
         four::store(omega + c0, w);
         four::store(position + c0, x);
+        const four::Xyz vc = four::by_component(v);
+        const __m256d u2 = _mm256_fmadd_pd(vc.z, vc.z, _mm256_fmadd_pd(vc.y, vc.y, _mm256_mul_pd(vc.x, vc.x)));
+        speed4 = _mm256_blendv_pd(speed4, u2, _mm256_cmp_pd(u2, speed4, _CMP_GT_OQ));
       }
       const four::Flat zero{{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()}};
       four::store(force + c0, zero);
@@ -116,17 +126,19 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
     potential = -four::sum(height4);
     probe = four::sum(probe4);
     moved2 = four::largest(moved4);
+    speed2 = four::largest(speed4);
   }
 #endif
-#pragma omp simd reduction(+ : potential, probe) reduction(max : moved2)
+#pragma omp simd reduction(+ : potential, probe) reduction(max : moved2, speed2)
   for (std::size_t i = first; i < end; ++i) {
-    double x[3], height = 0, sum = 0, d2 = 0;
+    double x[3], height = 0, sum = 0, d2 = 0, u2 = 0;
     for (int c = 0; c < 3; ++c) {
       x[c] = position[3 * i + c];
       if constexpr (Move) {
         const double v = velocity[3 * i + c] + half_dt * inv_mass[i] * force[3 * i + c];
         omega[3 * i + c] += half_dt * inv_inertia[i] * torque[3 * i + c];
         velocity[3 * i + c] = v;
+        u2 += v * v;
         x[c] += dt * v;
         position[3 * i + c] = x[c];
       }
@@ -139,8 +151,9 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
     potential -= mass[i] * height;
     probe += sum;
     moved2 = std::max(moved2, d2);
+    speed2 = std::max(speed2, u2);
   }
-  sums = {potential, probe, moved2};
+  sums = {potential, probe, moved2, speed2};
 }
 
 template <bool Move>
@@ -173,10 +186,12 @@ void kick_drift_and_measure(EngineState& engine) {
   }
   // Summed here, in block order: a list build before the forces may cut the particles into other blocks.
   engine.largest_move2 = built ? 0.0 : INFINITY;
+  engine.drift_speed2 = 0.0;
   engine.drift_potential = 0.0;
   double probe = 0.0;
   for (const PositionSums& s : engine.position_sums) {
     engine.largest_move2 = std::max(engine.largest_move2, s.moved2);
+    engine.drift_speed2 = std::max(engine.drift_speed2, s.speed2);
     engine.drift_potential += s.potential;
     probe += s.probe;
   }

@@ -80,8 +80,8 @@ void Simulation::step() {
     phase += t1 - t0;
     t0 = t1;
   };
-  check_travel(engine);
   kick_drift_and_measure<true>(engine);
+  check_travel(engine);
   for (Wall& w : engine.walls) w.motion.advance(dt);
   lap(engine.phase_times.integration);
   maintain_neighbours(engine);

@@ -83,8 +83,9 @@ void check_guards(EngineState& engine) {
 }
 
 void check_travel(EngineState& engine) {
-  if (const auto excess = engine.travel_guard.before_step(engine.particles, engine.walls, engine.config.dt,
-                                                          engine.config.guards.max_overlap_fraction, engine.min_radius))
+  if (const auto excess =
+          engine.travel_guard.after_drift(engine.particles, engine.walls, engine.config.dt,
+                                          engine.config.guards.max_overlap_fraction, engine.min_radius, engine.drift_speed2))
     trip(engine, excess->what, excess->suggested_dt);
 }
 

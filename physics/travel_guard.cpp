@@ -6,10 +6,8 @@
 
 namespace pressdem {
 
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
-
-std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, const std::vector<Wall>& walls, double dt,
-                                                     double max_overlap_fraction, double min_radius) {
+std::optional<TravelExcess> TravelGuard::after_drift(const ParticleStore& p, const std::vector<Wall>& walls, double dt,
+                                                     double max_overlap_fraction, double min_radius, double speed2) {
   double wall_speed = 0.0;  // m/s, of the fastest wall surface point
   for (const Wall& w : walls)
     wall_speed = std::max(wall_speed, std::abs(w.motion.angular_velocity) * w.spin_radius() + w.motion.velocity.norm());
@@ -17,20 +15,6 @@ std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, con
   if (n == 0) {
     approach_travel_ = wall_speed * dt;
     return std::nullopt;
-  }
-  // The largest drift speed^2 of the step, |v + dt/2 F/m|^2 as the step itself computes it: one
-  // vectorised pass over velocities, forces and inverse masses.
-  const double half_dt = 0.5 * dt;
-  const double* v = p.velocity.front().data();
-  const double* f = p.force.front().data();
-  const double* inv_mass = p.inv_mass.data();
-  double speed2 = 0.0;
-#pragma omp simd reduction(max : speed2)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double ux = v[3 * i] + half_dt * inv_mass[i] * f[3 * i];
-    const double uy = v[3 * i + 1] + half_dt * inv_mass[i] * f[3 * i + 1];
-    const double uz = v[3 * i + 2] + half_dt * inv_mass[i] * f[3 * i + 2];
-    speed2 = std::max(speed2, ux * ux + uy * uy + uz * uz);
   }
   const double ball_speed = std::sqrt(speed2);
   approach_travel_ = (ball_speed + std::max(ball_speed, wall_speed)) * dt;
@@ -44,7 +28,7 @@ std::optional<TravelExcess> TravelGuard::before_step(const ParticleStore& p, con
   std::size_t worst = n;
   double worst_ratio = limit, worst_travel = 0.0, worst_speed = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 u = p.velocity[i] + half_dt * p.inv_mass[i] * p.force[i];
+    const Vec3& u = p.velocity[i];
     const double travel = (u.norm() + wall_speed) * dt;
     if (travel / p.radius[i] > worst_ratio) {
       worst = i;

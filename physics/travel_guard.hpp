@@ -9,9 +9,11 @@
 /// an overlap grows in one step by at most the ball's travel relative to the wall. So while every
 /// ball travels less than (1 - g) R relative to every wall in a step, the overlap guard stops any
 /// approach before a centre can cross a wall, and a ball cannot jump over a wall either. The guard
-/// checks this before every step with the step's own drift velocity v + dt/2 F/m, plus the fastest
-/// wall surface's displacement (|omega| spin radius + |velocity|) dt. With g >= 1 the overlap guard
-/// itself lets a centre cross, and the travel guard is off.
+/// checks this every step right after the drift, before any contact force acts on the new
+/// positions, with the step's own drift velocity v + dt/2 F/m (the velocities the drift leaves),
+/// plus the fastest wall surface's displacement (|omega| spin radius + |velocity|) dt. The drift
+/// itself reduces the largest drift speed, so the common case costs no pass of its own. With g >= 1
+/// the overlap guard itself lets a centre cross, and the travel guard is off.
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,11 +31,12 @@ struct TravelExcess {
 
 class TravelGuard {
  public:
-  /// Checks the step of length dt (s) about to be taken from the current state (velocities and
-  /// forces of the last step); min_radius: the smallest ball radius (m). Remembers approach_travel().
-  /// Returns the excess of the ball that travels farthest beyond its limit, if any.
-  std::optional<TravelExcess> before_step(const ParticleStore& particles, const std::vector<Wall>& walls, double dt,
-                                          double max_overlap_fraction, double min_radius);
+  /// Checks the step of length dt (s) whose drift just moved the balls with their current velocities;
+  /// speed2: the largest squared of those speeds (m^2/s^2, reduced by the drift); min_radius: the
+  /// smallest ball radius (m). Remembers approach_travel(). Returns the excess of the ball that
+  /// travels farthest beyond its limit, if any.
+  std::optional<TravelExcess> after_drift(const ParticleStore& particles, const std::vector<Wall>& walls, double dt,
+                                          double max_overlap_fraction, double min_radius, double speed2);
 
   /// Largest distance (m) by which two contact partners (two balls, or a ball and a wall) can
   /// approach each other in the step last checked: (v_max + max(v_max, wall speed)) dt.

@@ -298,3 +298,23 @@ TIMING_COLUMNS = ("wall_seconds", "particle_steps_per_second")
 
 def bits(x):
     return struct.pack("<d", float(x))
+
+
+def three_ball_scene(name, snapshot_every):
+    """A scene of three balls between a floor and a closing lid, 80 steps, a checkpoint every 40:
+    small enough to rewrite or fault its files many times in a test."""
+    return f"""name: {name}
+material: {{density: 1000, normal_stiffness: 5000, shear_stiffness: 4000, friction: 0.3}}
+damping: {{model: viscous, coefficient: 0.3}}
+gravity: [0, 0, -9.81]
+walls:
+  - {{name: floor, type: plane, point: [0, 0, 0], normal: [0, 0, 1]}}
+  - {{name: lid, type: plane, point: [0, 0, 0.02], normal: [0, 0, -1], velocity: [0, 0, -0.1]}}
+particles:
+  - ball: {{position: [0, 0, 0.0034], radius: 0.0034, velocity: [0.05, 0, 0]}}
+  - ball: {{position: [0.0005, 0, 0.01019], radius: 0.0034, velocity: [-0.05, 0, 0], omega: [0, 0, 20]}}
+  - ball: {{position: [0, 0.008, 0.0030], radius: 0.0030, velocity: [0, -0.05, 0]}}
+time: {{dt_fraction: 0.25, steps: 80}}
+measurements: {{window_steps: 10, bin_width: 0.01, z_range: [0.0, 0.02], heat: true, shaft: []}}
+output: {{directory: run, record_every: 5, snapshot_every: {snapshot_every}, checkpoint_every: 40, plots: false}}
+"""

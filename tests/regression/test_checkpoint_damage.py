@@ -24,23 +24,9 @@ import os
 import shutil
 import struct
 
-from regression_support import Skip, Test, pressdem_checkpoint
+from regression_support import Skip, Test, pressdem_checkpoint, three_ball_scene
 
-SCENE = """name: tiny_checkpoint
-material: {density: 1000, normal_stiffness: 5000, shear_stiffness: 4000, friction: 0.3}
-damping: {model: viscous, coefficient: 0.3}
-gravity: [0, 0, -9.81]
-walls:
-  - {name: floor, type: plane, point: [0, 0, 0], normal: [0, 0, 1]}
-  - {name: lid, type: plane, point: [0, 0, 0.02], normal: [0, 0, -1], velocity: [0, 0, -0.1]}
-particles:
-  - ball: {position: [0, 0, 0.0034], radius: 0.0034, velocity: [0.05, 0, 0]}
-  - ball: {position: [0.0005, 0, 0.01019], radius: 0.0034, velocity: [-0.05, 0, 0], omega: [0, 0, 20]}
-  - ball: {position: [0, 0.008, 0.0030], radius: 0.0030, velocity: [0, -0.05, 0]}
-time: {dt_fraction: 0.25, steps: 80}
-measurements: {window_steps: 10, bin_width: 0.01, z_range: [0.0, 0.02], heat: true, shaft: []}
-output: {directory: run, record_every: 5, snapshot_every: 0, checkpoint_every: 40, plots: false}
-"""
+SCENE = three_ball_scene("tiny_checkpoint", snapshot_every=0)
 
 REFUSALS = ("not a pressdem checkpoint (bad header)", "checkpoint format ", "checkpoint is truncated",
             "checkpoint is damaged or truncated (its checksum does not match its content)")

@@ -40,7 +40,7 @@ double suggested_dt(const std::string& guard) {
 
 }  // namespace
 
-TEST_CASE("travel guard: a ball travelling 0.55 R per step is stopped before its first step, named", "[stability]") {
+TEST_CASE("travel guard: a ball travelling 0.55 R per step is stopped in its first step, named", "[stability]") {
   single_thread();
   const double speed = 0.55 * kRadius / kDt;  // 96.25 m/s
   Simulation sim = falling(0.05, speed);
@@ -48,8 +48,10 @@ TEST_CASE("travel guard: a ball travelling 0.55 R per step is stopped before its
   STABILITY_INFO(o.describe());
   REQUIRE(o.tripped);
   CHECK(o.steps == 0);
-  CHECK(sim.particles().position[0].z() == 0.05);  // it did not move
-  CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at (0.001, 0.002, 0.05) moving at 96.25 m/s travels "
+  // Stopped right after the first drift, before any contact force acts on the new position: the
+  // ball moved by one step's travel, 0.001925 m (gravity adds dt^2 g / 2 = 2e-9 m).
+  CHECK(sim.particles().position[0].z() == Approx(0.05 - speed * kDt).margin(1e-8));
+  CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at (0.001, 0.002, 0.048075) moving at 96.25 m/s travels "
                           "0.001925 m relative to the walls in one step (walls up to 0 m/s), 0.55 of its radius "
                           "0.0035 m, more than 1 - guards.max_overlap_fraction = 0.5"));
   CHECK(contains(o.guard, "dt = 2e-05 s"));

@@ -168,7 +168,6 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
     DYNAMIC_SECTION("beta " << beta_deg << " deg, start phase " << phase << "/8 of a step") {
       Shot s = shot(beta, 0.010 + phase * 0.125 * step_travel);
       Simulation sim(s.config, s.particles, s.walls);
-      const Vec3 x0 = s.particles.position[0];
       const Outcome o = run_bounded(sim, 2000);
       const Vec3 x = sim.particles().position[0];
       STABILITY_INFO(o.describe());
@@ -177,13 +176,10 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
       CHECK_FALSE(inside_thread(sim.walls()[kWorm], x));
       CHECK_FALSE(through_front_face(x, beta));
       CHECK(sim.max_overlap_fraction() < 1.0);
-      // The travel guard, before the first step: the ball named with its start position and speed.
+      // The travel guard, in the first step right after the drift: the ball named with its speed and travel.
       CHECK(o.steps == 0);
-      CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at (" + [&] {
-        char b[96];
-        std::snprintf(b, sizeof b, "%.6g, %.6g, %.6g", x0.x(), x0.y(), x0.z());
-        return std::string(b);
-      }() + ") moving at 50 m/s travels 0.002265 m relative to the walls in one step"));
+      CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at ("));
+      CHECK(contains(o.guard, ") moving at 50 m/s travels 0.002265 m relative to the walls in one step"));
       CHECK(contains(o.guard, "0.647 of its radius 0.0035 m, more than 1 - guards.max_overlap_fraction = 0.5"));
       CHECK(contains(o.guard, "it could pass through a thread or cover within the step"));
       // The suggestion resolves the approach: at it the ball travels half its limit, 0.25 R.
