@@ -56,6 +56,17 @@ TSAN_TESTS='^(regression_thread_count|regression_restart_tiny_(press|box)_2threa
 TSAN_TARGETS=(pressdem checkpoint_spy physics_bed unit_neighbour_list unit_affine_queue unit_round_flags
               physics_step_allocation)
 
+# The TSan build's OpenMP runtime is a Debian package like the others (scripts/setup.sh installs the
+# rest): installed here when it is missing.
+if [[ " ${what[*]} " == *" tsan "* ]] && [ -z "${LIBOMP_DIR:-}" ] &&
+   ! dpkg-query -W -f='${Status}' libomp-dev 2>/dev/null | grep -q "install ok installed"; then
+  echo "sanitize.sh: installing libomp-dev"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -q --no-install-recommends libomp-dev
+fi
+
 status=0
 for w in "${what[@]}"; do
   case "$w" in
