@@ -15,7 +15,7 @@ function(pressdem_add_test name)
   endif()
 endfunction()
 
-add_subdirectory(unit)
+add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(physics)
 add_subdirectory(stability)

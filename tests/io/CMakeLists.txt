@@ -1,10 +1,10 @@
 # Results file (HDF5), XDMF index and the plot script.
 set(PRESSDEM_IO_TEST_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 
-pressdem_add_test(io_results_file SOURCES results_file_test.cpp LABELS io LIBS pressdem_io)
-pressdem_add_test(io_xdmf SOURCES xdmf_test.cpp LABELS io LIBS pressdem_io pugixml::pugixml)
-pressdem_add_test(io_sample_run SOURCES sample_run.cpp LABELS io LIBS pressdem_io)
-pressdem_add_test(io_checkpoint SOURCES checkpoint_test.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_results_file SOURCES test_results_file.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_xdmf SOURCES test_xdmf.cpp LABELS io LIBS pressdem_io pugixml::pugixml)
+pressdem_add_test(io_sample_run SOURCES test_sample_run.cpp LABELS io LIBS pressdem_io)
+pressdem_add_test(io_checkpoint SOURCES test_checkpoint.cpp LABELS io LIBS pressdem_io)
 set_tests_properties(io_results_file io_xdmf io_sample_run io_checkpoint PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
 set_tests_properties(io_sample_run PROPERTIES FIXTURES_SETUP io_sample_run)
 
@@ -29,3 +29,27 @@ if(PRESSDEM_PVPYTHON)
                    --times 0 0.1 0.2 --points 10 20 30)
   set_tests_properties(io_xdmf_paraview PROPERTIES FIXTURES_REQUIRED io_sample_run LABELS io)
 endif()
+
+## Unit tests of io/ pieces: scene reader, limits, text escapes, folder lock (label unit).
+pressdem_add_test(unit_scene_errors
+  SOURCES test_scene_errors.cpp
+  LABELS unit
+  LIBS pressdem_io)
+## The CLI half of the test runs the real pressdem binary.
+add_dependencies(unit_scene_errors pressdem)
+target_compile_definitions(unit_scene_errors PRIVATE PRESSDEM_BINARY="$<TARGET_FILE:pressdem>")
+
+pressdem_add_test(unit_text_escape
+  SOURCES test_text_escape.cpp
+  LABELS unit
+  LIBS pressdem_io)
+
+pressdem_add_test(unit_folder_lock
+  SOURCES test_folder_lock.cpp
+  LABELS unit
+  LIBS pressdem_io)
+
+pressdem_add_test(unit_scene_limits
+  SOURCES test_scene_limits.cpp
+  LABELS unit
+  LIBS pressdem_io)

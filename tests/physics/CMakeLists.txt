@@ -28,22 +28,22 @@ set_tests_properties(physics_bed PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive
 
 ## Measurement tests (press_measurements, servo, helicoid sectors; reference paper sections 2.6, 3.2).
 pressdem_add_test(physics_measure_sectors
-  SOURCES measure_sectors.cpp
+  SOURCES test_measure_sectors.cpp
   LABELS physics
   LIBS pressdem_physics)
 
 pressdem_add_test(physics_measure_servo
-  SOURCES measure_servo.cpp
+  SOURCES test_measure_servo.cpp
   LABELS physics
   LIBS pressdem_physics)
 
 pressdem_add_test(physics_measure_janssen
-  SOURCES measure_janssen.cpp
+  SOURCES test_measure_janssen.cpp
   LABELS physics
   LIBS pressdem_physics)
 
 pressdem_add_test(physics_measure_bookkeeping
-  SOURCES measure_bookkeeping.cpp
+  SOURCES test_measure_bookkeeping.cpp
   LABELS physics
   LIBS pressdem_io)
 target_compile_definitions(physics_measure_bookkeeping PRIVATE PRESSDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -52,22 +52,22 @@ set_tests_properties(physics_measure_bookkeeping PROPERTIES ENVIRONMENT "OMP_WAI
 ## Press-specific physics: single balls on the helicoid (restitution, normal, conveying, power-screw
 ## torque), fills, and the filled reference scene with the worm turning.
 pressdem_add_test(physics_press_fill
-  SOURCES press_fill.cpp
+  SOURCES test_press_fill.cpp
   LABELS physics
   LIBS pressdem_io)
 
 pressdem_add_test(physics_press_helicoid_impact
-  SOURCES press_helicoid_impact.cpp
+  SOURCES test_press_helicoid_impact.cpp
   LABELS physics
   LIBS pressdem_io)
 
 pressdem_add_test(physics_press_screw
-  SOURCES press_screw.cpp
+  SOURCES test_press_screw.cpp
   LABELS physics
   LIBS pressdem_io)
 
 pressdem_add_test(physics_press_scene
-  SOURCES press_scene_run.cpp
+  SOURCES test_press_scene.cpp
   LABELS physics
   LIBS pressdem_io)
 ## The same executable's hidden [.validation] case: one full worm revolution (2 s) of okb1_fill.
@@ -92,3 +92,63 @@ pressdem_add_test(physics_ball_changes
   LABELS physics
   LIBS pressdem_physics)
 set_tests_properties(physics_ball_changes PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
+## Unit tests of physics/ pieces: contact laws, SIMD batches and headers (label unit).
+pressdem_add_test(unit_contact_law
+  SOURCES test_contact_law.cpp
+  LABELS unit
+  LIBS pressdem_physics)
+
+pressdem_add_test(unit_pair_batch
+  SOURCES test_pair_batch.cpp
+  LABELS unit
+  LIBS pressdem_physics)
+
+pressdem_add_test(unit_wall_batch
+  SOURCES test_wall_batch.cpp
+  LABELS unit
+  LIBS pressdem_physics)
+
+## The AVX2 four-lane helpers exist only where the target has AVX2 but not AVX-512.
+include(CheckCXXSourceCompiles)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" pressdem_build_type)
+set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${pressdem_build_type}}")
+check_cxx_source_compiles("
+#if !defined(__AVX2__) || defined(__AVX512F__)
+#error not an AVX2-only target
+#endif
+int main() { return 0; }" PRESSDEM_AVX2_ONLY)
+unset(CMAKE_REQUIRED_FLAGS)
+if(PRESSDEM_AVX2_ONLY)
+  pressdem_add_test(unit_four_lanes
+    SOURCES test_four_lanes.cpp
+    LABELS unit
+    LIBS pressdem_physics)
+endif()
+
+## The instruction-set paths that -march=native leaves out on this machine: the units with SIMD
+## kernels (the pair and wall loops, instantiated in contact_model_registry.cpp, with the pair batch,
+## the wall batch, flat_components.hpp and four_lanes.hpp) checked by
+## the compiler, syntax and templates only, for an AVX-512 target and for an AVX2-only one, so that an
+## edit made on one machine kind cannot break the other's build unseen.
+get_target_property(pressdem_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(TRANSFORM pressdem_eigen_dirs PREPEND "-I")
+set(pressdem_simd_sources
+  ${CMAKE_SOURCE_DIR}/physics/contact_model_registry.cpp
+  ${CMAKE_SOURCE_DIR}/physics/integrator_drift.cpp
+  ${CMAKE_SOURCE_DIR}/physics/integrator_finish.cpp)
+foreach(isa icelake-server haswell)
+  add_test(NAME unit_compiles_for_${isa}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
+            ${pressdem_eigen_dirs} ${pressdem_simd_sources})
+  set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
+endforeach()
+
+## The facade's header keeps the engine's state, SIMD kernels and per-thread scratch private to
+## physics/: physics/simulation.hpp compiles on its own and includes none of their headers (-H lists
+## every header it includes).
+add_test(NAME unit_simulation_header_private
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=native -I${CMAKE_SOURCE_DIR}
+          ${pressdem_eigen_dirs} -x c++ ${CMAKE_SOURCE_DIR}/physics/simulation.hpp)
+set_tests_properties(unit_simulation_header_private PROPERTIES LABELS unit
+  FAIL_REGULAR_EXPRESSION "physics/(engine_state|pair_batch|wall_batch|four_lanes|flat_components|step_schedule)\\.hpp")

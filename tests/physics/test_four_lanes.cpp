@@ -1,5 +1,5 @@
 // The AVX2 four-lane helpers (physics/four_lanes.hpp) against the plain code they stand in for, bit
-// for bit. Built only where the target has AVX2 but not AVX-512 (tests/unit/CMakeLists.txt), the
+// for bit. Built only where the target has AVX2 but not AVX-512 (tests/physics/CMakeLists.txt), the
 // only targets whose step loops use them.
 #include <catch2/catch.hpp>
 

@@ -48,7 +48,7 @@ Wall turning_worm() {
 }
 
 /// Analytic unit normal of the front face at world point q: (h c sin t, -h c cos t, rho) normalised
-/// (see press_helicoid_impact.cpp).
+/// (see test_press_helicoid_impact.cpp).
 Vec3 helicoid_normal(const Vec3& q) {
   const double t = std::atan2(q.y(), q.x());
   const double rho = std::hypot(q.x(), q.y());
