@@ -1,4 +1,4 @@
-# Tiny box for the run-level regression tests (tests/regression): plane walls, a lid pressing down,
+# Tiny box for the run-level regression tests (tests/cli): plane walls, a lid pressing down,
 # a lattice block, a random fill and one spinning ball, viscous damping, separate wall friction and
 # no neighbour skin; the code paths the press scenes (tiny_press.yaml) do not take. Units: SI.
 name: tiny_box

@@ -1,7 +1,7 @@
-# Tiny OKB-1-like press for the run-level regression tests (tests/regression): the okb1 geometry
+# Tiny OKB-1-like press for the run-level regression tests (tests/cli): the okb1 geometry
 # shortened to a 100 mm worm of two 50 mm turns and a 20 mm gap before the servo outlet cover.
 # 310 balls of 7 mm; 1400 steps run in about half a second on one core. Units: SI; worm thickness
-# angle in degrees. The step counts are chosen for the restart test (tests/regression/test_restart.py):
+# angle in degrees. The step counts are chosen for the restart test (tests/cli/test_restart.py):
 # the checkpoint at step 700 falls inside a window (300 steps), between two snapshots (400) and between
 # two particle re-sorts (500), with neighbour lists kept over several steps (skin), so that a restart
 # must restore every part of the state exactly.

@@ -1,5 +1,5 @@
 # The tiny press of configs/tiny_press.yaml run for 12000 steps (about 4 s on one core) with a
-# checkpoint every 1600 steps: the scene of the kill and signal tests (tests/regression/test_kill.py,
+# checkpoint every 1600 steps: the scene of the kill and signal tests (tests/cli/test_kill.py,
 # test_signals.py), which stop a run part-way and continue it from its last checkpoint.
 name: tiny_press_long
 material:

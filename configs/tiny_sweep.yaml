@@ -1,4 +1,4 @@
-# Two-case sweep of the tiny press (configs/tiny_press.yaml) for tests/regression: the worm's speed,
+# Two-case sweep of the tiny press (configs/tiny_press.yaml) for tests/cli: the worm's speed,
 # swept through the worm wall's name. `pressdem sweep configs/tiny_sweep.yaml` runs both cases into
 # results/tiny_sweep/case_0 and case_1 and gathers results/tiny_sweep/summary.csv.
 name: tiny_sweep

@@ -1,4 +1,4 @@
-"""Shared helpers of the run-level regression tests (tests/regression/test_*.py).
+"""Shared helpers of the run-level regression tests (tests/cli/test_*.py).
 
 Every test drives the real `pressdem` binary through its command line, in a fresh temporary folder that
 is removed when the test passes and kept (its path is printed) when it fails. Exit status: 0 pass,

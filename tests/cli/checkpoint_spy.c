@@ -1,4 +1,4 @@
-/* LD_PRELOAD test helper for the run-level regression tests (tests/regression).
+/* LD_PRELOAD test helper for the run-level regression tests (tests/cli).
  *
  * It wraps rename(2), by which io/checkpoint.cpp moves a finished checkpoint.bin.tmp into place,
  * and acts only when the target ends in "/checkpoint.bin":

@@ -1,4 +1,4 @@
-/* LD_PRELOAD test helper for the run-level regression tests (tests/regression): a disk that fills up.
+/* LD_PRELOAD test helper for the run-level regression tests (tests/cli): a disk that fills up.
  *
  *   PRESSDEM_FULL_DIR=DIR      the folder whose files fill the "disk" (absolute path)
  *   PRESSDEM_FULL_AFTER=N      bytes the files under DIR may take, all writes of the process together:

@@ -9,7 +9,7 @@ written and flushed). The run is killed
   --when random      (default) right after the first progress line at or past 42 % of the steps (45 %), once a
                      checkpoint exists: an arbitrary point, usually between checkpoints and windows;
   --when checkpoint  by SIGKILL raised in the process right after its 2nd checkpoint is in place
-                     (tests/regression/checkpoint_spy.c): the crash straight after a checkpoint.
+                     (tests/cli/checkpoint_spy.c): the crash straight after a checkpoint.
 
 Checks after the kill: results.h5 opens (h5py; HDF5 C library underneath); it holds at least every window
 that ended by the last progress line seen, and its windows, per-window profiles, time series and snapshots
