@@ -1,10 +1,9 @@
 #pragma once
 /// Small scenes shared by the analytic physics tests: the reference 7 mm ball of the oil-press study
-/// (radius 3.5 mm, 500 kg/m^3, kn = ks = 2000 N/m, Table 1 of the paper) on a plane or against
-/// another ball, with an energy-ledger watcher.
+/// (tests/support/reference_ball.hpp) on a plane or against another ball, with an energy-ledger
+/// watcher.
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include <omp.h>
@@ -12,14 +11,15 @@
 #include "core/particle_store.hpp"
 #include "geometry/wall.hpp"
 #include "physics/simulation.hpp"
+#include "tests/support/reference_ball.hpp"
 
 namespace pressdem::test {
 
-inline constexpr double kRadius = 0.0035;    ///< m
-inline constexpr double kDensity = 500.0;    ///< kg/m^3
-inline constexpr double kStiffness = 2000.0; ///< N/m, normal and shear
-inline const double kMass = kDensity * 4.0 / 3.0 * std::numbers::pi * kRadius * kRadius * kRadius;  ///< 8.98e-5 kg
-inline const double kInertia = 0.4 * kMass * kRadius * kRadius;  ///< solid sphere, kg m^2
+using test_support::kDensity;
+using test_support::kInertia;
+using test_support::kMass;
+using test_support::kRadius;
+using test_support::kStiffness;
 
 /// One or two balls gain nothing from threads, and on a loaded machine idle OpenMP threads cost more
 /// than the work: the single-ball tests run on one thread.

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,17 +23,18 @@
 #include "geometry/wall.hpp"
 #include "physics/guards.hpp"
 #include "physics/simulation.hpp"
+#include "tests/support/reference_ball.hpp"
 
 namespace pressdem::stability {
 
-inline constexpr double kRadius = 0.0035;     ///< m, the 7 mm ball (Table 1)
-inline constexpr double kDensity = 500.0;     ///< kg/m^3
-inline constexpr double kStiffness = 2000.0;  ///< N/m, normal and shear
+using test_support::kDensity;
+using test_support::kMass;
+using test_support::kRadius;
+using test_support::kStiffness;
 inline constexpr double kPitch = 0.050;       ///< m, OKB-1 inaugurator section
 inline constexpr double kRoot = 0.015;        ///< m, shaft / thread root
 inline constexpr double kTip = 0.030;         ///< m, thread tip = casing radius
 inline constexpr int kLeft = -1;              ///< left-handed: +omega conveys toward +z
-inline const double kMass = kDensity * 4.0 / 3.0 * std::numbers::pi * kRadius * kRadius * kRadius;
 
 /// The stability set must fit two shared cores: one OpenMP thread.
 inline void single_thread() { omp_set_num_threads(1); }
