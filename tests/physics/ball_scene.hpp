@@ -42,6 +42,19 @@ inline SimulationConfig base_config(double friction = 0.1) {
   return c;
 }
 
+/// The bed tests' settling configuration: base_config with gravity, local damping 0.14, dt = 1e-5 s,
+/// a 1 mm skin and a re-sort every resort_every_steps steps.
+inline SimulationConfig settling_bed_config(double friction, int resort_every_steps) {
+  SimulationConfig c = base_config(friction);
+  c.gravity = Vec3(0.0, 0.0, -9.81);
+  c.damping = DampingModel::local;
+  c.local_damping = 0.14;
+  c.dt = 1e-5;
+  c.skin = 0.001;
+  c.resort_every_steps = resort_every_steps;
+  return c;
+}
+
 /// The plane z = 0, free side z > 0.
 inline Wall floor_plane() {
   Wall w;

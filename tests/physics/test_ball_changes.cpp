@@ -20,13 +20,7 @@ namespace {
 /// 5 x 5 x 4 lattice at 6.99 mm (1e-5 m overlaps) in a box of six planes, gravity, local damping 0.14,
 /// friction 0.3, dt = 1e-5 s: it settles, so pairs and walls build up tangential springs.
 Simulation bed(int resort_every_steps) {
-  SimulationConfig config = base_config(0.3);
-  config.gravity = Vec3(0.0, 0.0, -9.81);
-  config.damping = DampingModel::local;
-  config.local_damping = 0.14;
-  config.dt = 1e-5;
-  config.skin = 0.001;
-  config.resort_every_steps = resort_every_steps;
+  SimulationConfig config = settling_bed_config(0.3, resort_every_steps);
   ParticleStore p;
   for (int iz = 0; iz < 4; ++iz)
     for (int iy = 0; iy < 5; ++iy)

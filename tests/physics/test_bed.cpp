@@ -21,13 +21,7 @@ namespace {
 /// dt = 1e-5 s: with n = layers = 10, configs/bed.yaml at a twentieth of its size. x_major: stored
 /// with x as the slowest index (the re-sort's raster is z-major).
 Simulation bed(int resort_every_steps, bool x_major = false, int n = 10, int layers = 10) {
-  SimulationConfig config = base_config(0.1);
-  config.gravity = Vec3(0.0, 0.0, -9.81);
-  config.damping = DampingModel::local;
-  config.local_damping = 0.14;
-  config.dt = 1e-5;
-  config.skin = 0.001;
-  config.resort_every_steps = resort_every_steps;
+  SimulationConfig config = settling_bed_config(0.1, resort_every_steps);
   config.guards.max_energy_residual = 0.05;
   const double spacing = 0.00699, box = 0.007 * n;
   ParticleStore p;
