@@ -58,6 +58,7 @@ void print_derived(const pressdem::Scene& s) {
   std::printf("  total mass         %.6g kg\n", mass);
   std::printf("  walls              %zu\n", s.walls.size());
   std::printf("  dt_crit            %.6g s\n", s.dt_critical);
+  std::printf("  one contact limit  %.6g s (dt_crit is this / sqrt(partners per ball))\n", s.dt_single_contact);
   std::printf("  dt                 %.6g s (%.3g dt_crit)\n", s.config.dt, s.config.dt / s.dt_critical);
   std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
   std::printf("  steps to run       %llu (%.6g s simulated)\n", static_cast<unsigned long long>(s.steps),

@@ -1,7 +1,7 @@
 /// Speed/accuracy study on the main press scene:
 ///   accuracy_trade [SCENE.yaml] [duration_s] [out_dir]
-/// Varies one setting at a time from the baseline (dt 0.2 dt_crit, 7 mm balls, kn = ks = 2000 N/m):
-/// the time-step fraction (0.05, 0.1, 0.2, 0.4), the ball diameter (7, 5, 3.5 mm) and the
+/// Varies one setting at a time from the baseline (dt 0.7 dt_crit, 7 mm balls, kn = ks = 2000 N/m):
+/// the time-step fraction (0.175, 0.35, 0.7, 1.4; the last with time.force_dt), the ball diameter (7, 5, 3.5 mm) and the
 /// stiffness (x0.5, x1, x2, x4). Each group is compared with its most accurate member (smallest
 /// dt, smallest balls, stiffest contacts): relative L2 error over bins of the casing pressure,
 /// the heat rate and the helicoid sector pressure and heat flux profiles (means over the windows of
@@ -30,7 +30,7 @@ using namespace pressdem;
 
 struct Case {
   std::string group, label;
-  double dt_fraction = 0.2, diameter = 0.007, stiffness_scale = 1.0;
+  double dt_fraction = 0.7, diameter = 0.007, stiffness_scale = 1.0;
   RunSummary summary;
   double cpu_seconds = 0.0;
   std::size_t particles = 0;
@@ -39,6 +39,7 @@ struct Case {
 std::string scene_text(const std::string& base, const Case& c, double duration) {
   YAML::Node root = YAML::Load(base);
   root["time"]["dt_fraction"] = c.dt_fraction;
+  if (c.dt_fraction > 1.0) root["time"]["force_dt"] = true;
   root["time"].remove("dt");
   root["time"]["duration"] = duration;
   root["particles"][0]["structured_fill"]["radius"] = c.diameter / 2;
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
     c.label = std::move(label);
     return c;
   };
-  for (double f : {0.05, 0.1, 0.2, 0.4}) {
+  for (double f : {0.175, 0.35, 0.7, 1.4}) {
     Case c = make_case("dt", "dt " + std::to_string(f).substr(0, 4) + " dt_crit");
     c.dt_fraction = f;
     cases.push_back(c);

@@ -33,7 +33,7 @@ particles:
       helix_z_range: [0.0, 0.300]   # helices between the threads, circles in the gap
       pitch: 0.050
 time:
-  dt_fraction: 0.2          # of dt_crit = 1.6e-4 s
+  dt_fraction: 0.7          # of dt_crit = 4.6e-5 s (the default)
   duration: 0.3             # s of settling
 measurements:
   window_steps: 5000

@@ -42,7 +42,7 @@ particles:
       helix_z_range: [0.0, 0.300]
       pitch: 0.050
 time:
-  dt_fraction: 0.2          # of dt_crit = 1.6e-4 s
+  dt_fraction: 0.7          # of dt_crit = 4.6e-5 s (the default)
   duration: 8.0             # s
 measurements:
   window_steps: 20000       # the paper's averaging window (0.64 s here)

@@ -38,7 +38,7 @@ particles:
       helix_z_range: [0.0, 0.300]
       pitch: 0.050
 time:
-  dt_fraction: 0.2
+  dt_fraction: 0.7
   duration: 8.0             # s (Fig. 3 spans 8 s)
 measurements:
   window_steps: 20000

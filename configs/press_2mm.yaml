@@ -45,7 +45,8 @@ neighbours:
   skin: 0.0005              # m, as the LIGGGHTS peer run: fast balls (up to 0.6 m/s) rebuild a
                             # 0.2 mm list every 25 steps
 time:
-  dt: 1.0e-5                # s, as the LIGGGHTS peer run (0.41 dt_crit for 2 mm balls)
+  dt: 1.0e-5                # s, as the LIGGGHTS peer run: 1.42 dt_crit (7.06e-6 s, the packed-bed
+  force_dt: true            # bound), 0.41 of the one-contact limit; measured stable in this scene
   duration: 0.1             # s
 measurements:
   window_steps: 20000       # the paper's averaging window (0.64 s here)

@@ -38,7 +38,7 @@ particles:
 neighbours:
   resort_every_steps: 500
 time:
-  dt_fraction: 0.25
+  dt_fraction: 0.9
   steps: 1400
 measurements:
   window_steps: 300

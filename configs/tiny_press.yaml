@@ -48,7 +48,7 @@ neighbours:
   skin: 0.0005                # m: lists kept over several steps
   resort_every_steps: 500
 time:
-  dt_fraction: 0.2
+  dt_fraction: 0.7
   steps: 1400                 # 2 x checkpoint_every
 measurements:
   window_steps: 300

@@ -49,7 +49,7 @@ neighbours:
   skin: 0.0005                # m: lists kept over several steps
   resort_every_steps: 500
 time:
-  dt_fraction: 0.2
+  dt_fraction: 0.7
   steps: 12000                # long enough to be killed or interrupted mid-run
 measurements:
   window_steps: 300

@@ -44,7 +44,7 @@ neighbours:
   skin: 0.0005
   resort_every_steps: 500
 time:
-  dt_fraction: 0.2
+  dt_fraction: 0.7
   steps: 1400
 measurements:
   window_steps: 300

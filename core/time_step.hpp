@@ -1,5 +1,7 @@
 #pragma once
-/// Critical time step of the explicit integrator for linear spring contacts between solid spheres.
+/// Critical time step of the explicit integrator for linear spring contacts between solid spheres:
+/// the limit of one contact alone, and the packed-bed bound that a scene's dt_crit is (ARCHITECTURE.md
+/// "Time step").
 #include <algorithm>
 #include <cmath>
 
@@ -46,5 +48,11 @@ inline double packed_critical_time_step(double min_mass, double kn, double ks, C
                                         double viscous_ratio = 0.0) {
   return critical_time_step(min_mass / std::max(partners, 1), kn, ks, modes, viscous_ratio);
 }
+
+/// The default time.dt_fraction, of the packed-bed dt_crit. Measured on the settling bed of
+/// tests/stability (64 balls, mu 0.1 and 10, 1.7 s): both dt contracts hold up to 1.0 of the bound
+/// (worst energy residual 0.0088); 0.7 keeps the step that 0.2 of the single-contact limit gave
+/// (0.2 sqrt(12) = 0.69 for equal balls) with room for polydisperse and viscous scenes.
+inline constexpr double kDefaultDtFraction = 0.7;
 
 }  // namespace pressdem

@@ -37,7 +37,8 @@ struct Scene {
   std::string text;                 ///< the full scene text
   std::string name;                 ///< scene name (file stem by default)
   SimulationConfig config;
-  double dt_critical = 0.0;         ///< critical time step of the scene (s)
+  double dt_critical = 0.0;         ///< critical time step of the scene, the packed-bed bound (s)
+  double dt_single_contact = 0.0;   ///< the limit of one contact alone (s), for `pressdem check`
   ParticleStore particles;
   std::vector<Wall> walls;
   std::uint64_t steps = 0;          ///< steps to run

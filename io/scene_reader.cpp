@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/time_step.hpp"
 #include "io/memory_estimate.hpp"
 #include "io/scene_sections.hpp"
 #include "physics/contact_model_registry.hpp"
@@ -140,6 +141,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     throw SceneError(file + ": particles: found no particles, expected at least one ball, lattice block or fill");
   check_worm_room(top, scene);
   scene.dt_critical = scene_critical_dt(scene.config, scene.particles, scene.walls.size());
+  scene.dt_single_contact = scene_single_contact_dt(scene.config, scene.particles, scene.walls.size());
   YamlMap t = top.map("time");
   if (!top.has("time")) top.fail("time", "nothing (the key is required)", "a map with duration or steps");
   const bool forced = t.boolean("force_dt", false);
@@ -155,7 +157,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       t.fail("dt", describe_node(root["time"]["dt"]), s.str());
     }
   } else {
-    const double fraction = t.number("dt_fraction", 0.2, Range{0.0, forced ? 10.0 : 1.0, true, false});
+    const double fraction = t.number("dt_fraction", kDefaultDtFraction, Range{0.0, forced ? 10.0 : 1.0, true, false});
     scene.config.dt = fraction * scene.dt_critical;
     if (!std::isfinite(scene.config.dt))
       t.fail("dt_fraction", describe_node(root["time"]["dt_fraction"]),

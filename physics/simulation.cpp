@@ -18,18 +18,48 @@
 
 namespace pressdem {
 
+namespace {
+
+/// The inputs of core/time_step.hpp's limits for a scene: the lightest ball, the stiffest springs,
+/// which contact kinds can form and the largest viscous ratio.
+struct StepLimitInputs {
+  double min_mass = std::numeric_limits<double>::infinity();
+  double kn = 0.0, ks = 0.0, ratio = 0.0;
+  ContactModes modes;
+  int partners = 12;  ///< most bodies one ball can touch at once (max_touching_partners)
+};
+
+StepLimitInputs step_limit_inputs(const SimulationConfig& config, const ParticleStore& particles, std::size_t wall_count) {
+  StepLimitInputs in;
+  for (double m : particles.mass) in.min_mass = std::min(in.min_mass, m);
+  double r_min = std::numeric_limits<double>::infinity(), r_max = 0.0;
+  for (double r : particles.radius) {
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  in.partners = max_touching_partners(r_min, r_max);
+  const bool walls = wall_count > 0;
+  in.modes = ContactModes{particles.size() >= 2, walls};
+  in.kn = std::max(config.particle_contact.kn, walls ? config.wall_contact.kn : 0.0);
+  in.ks = std::max(config.particle_contact.ks, walls ? config.wall_contact.ks : 0.0);
+  in.ratio = config.damping == DampingModel::viscous
+                 ? std::max(config.particle_contact.viscous_ratio, config.wall_contact.viscous_ratio)
+                 : 0.0;
+  return in;
+}
+
+}  // namespace
+
 double scene_critical_dt(const SimulationConfig& config, const ParticleStore& particles, std::size_t wall_count) {
   if (particles.size() == 0) return INFINITY;
-  double min_mass = std::numeric_limits<double>::infinity();
-  for (double m : particles.mass) min_mass = std::min(min_mass, m);
-  const bool walls = wall_count > 0;
-  const ContactModes modes{particles.size() >= 2, walls};
-  const double kn = std::max(config.particle_contact.kn, walls ? config.wall_contact.kn : 0.0);
-  const double ks = std::max(config.particle_contact.ks, walls ? config.wall_contact.ks : 0.0);
-  const double ratio = config.damping == DampingModel::viscous
-                           ? std::max(config.particle_contact.viscous_ratio, config.wall_contact.viscous_ratio)
-                           : 0.0;
-  return critical_time_step(min_mass, kn, ks, modes, ratio);
+  const StepLimitInputs in = step_limit_inputs(config, particles, wall_count);
+  return packed_critical_time_step(in.min_mass, in.kn, in.ks, in.modes, in.partners, in.ratio);
+}
+
+double scene_single_contact_dt(const SimulationConfig& config, const ParticleStore& particles, std::size_t wall_count) {
+  if (particles.size() == 0) return INFINITY;
+  const StepLimitInputs in = step_limit_inputs(config, particles, wall_count);
+  return critical_time_step(in.min_mass, in.kn, in.ks, in.modes, in.ratio);
 }
 
 Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::vector<Wall> walls)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/time_step.hpp"
 #include "physics/engine_state.hpp"
 #include "physics/onset_error.hpp"
 
@@ -27,7 +28,7 @@ void trip(EngineState& engine, const std::string& what, double suggested_dt = IN
   msg << "step " << engine.step << " (t = " << engine.time << " s): " << what << "; dt = " << engine.config.dt << " s";
   if (std::isfinite(engine.critical_dt))
     msg << ", dt_crit = " << engine.critical_dt << " s, suggested dt <= "
-        << std::min(0.2 * engine.critical_dt, shorter) << " s";
+        << std::min(kDefaultDtFraction * engine.critical_dt, shorter) << " s";
   else
     msg << ", suggested dt <= " << shorter << " s";
   if (engine.config.guards.action == GuardAction::stop) throw GuardTripped(msg.str());

@@ -314,7 +314,7 @@ particles:
   - ball: {{position: [0, 0, 0.0034], radius: 0.0034, velocity: [0.05, 0, 0]}}
   - ball: {{position: [0.0005, 0, 0.01019], radius: 0.0034, velocity: [-0.05, 0, 0], omega: [0, 0, 20]}}
   - ball: {{position: [0, 0.008, 0.0030], radius: 0.0030, velocity: [0, -0.05, 0]}}
-time: {{dt_fraction: 0.25, steps: 80}}
+time: {{dt_fraction: 0.9, steps: 80}}
 measurements: {{window_steps: 10, bin_width: 0.01, z_range: [0.0, 0.02], heat: true, shaft: []}}
 output: {{directory: run, record_every: 5, snapshot_every: {snapshot_every}, checkpoint_every: 40, plots: false}}
 """

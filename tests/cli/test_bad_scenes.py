@@ -48,10 +48,10 @@ CASES = {
                           "run"),
     "skin_negative": (("skin: 0.0005 ", "skin: -0.0005 "), "{f}:{L}: neighbours.skin: found '-0.0005', expected a number >= 0",
                       "run"),
-    "dt_above_critical": (("dt_fraction: 0.2", "dt: 0.001"),
-                          "{f}:{L}: time.dt: found '0.001', expected a time step <= dt_crit = 0.000160176 s (lower "
+    "dt_above_critical": (("dt_fraction: 0.7", "dt: 0.001"),
+                          "{f}:{L}: time.dt: found '0.001', expected a time step <= dt_crit = 4.62388e-05 s (lower "
                           "time.dt, use time.dt_fraction, or set time.force_dt: true)", "run"),
-    "dt_fraction_above_1": (("dt_fraction: 0.2", "dt_fraction: 1.5"),
+    "dt_fraction_above_1": (("dt_fraction: 0.7", "dt_fraction: 1.5"),
                             "{f}:{L}: time.dt_fraction: found '1.5', expected a number in (0, 1]", "run"),
     "servo_pressure_zero": (("servo: {pressure: 4000}", "servo: {pressure: 0}"),
                             "{f}:{L}: walls[4].servo.pressure: found '0', expected a number > 0", "run"),
@@ -99,7 +99,7 @@ CASES = {
                                  "{f}:{L+1}: output.colour: unknown key; allowed here: checkpoint_every, directory, plots, "
                                  "record_every, snapshot_every", "run"),
     # missing required keys
-    "missing_time": (("time:\n  dt_fraction: 0.2\n", "timing:\n  dt_fraction: 0.2\n"),
+    "missing_time": (("time:\n  dt_fraction: 0.7\n", "timing:\n  dt_fraction: 0.7\n"),
                      # a missing key is reported at the line where its map starts (here: the top level's first key)
                      "{f}:{@name: tiny_press}: time: found nothing (the key is required), expected a map with duration "
                      "or steps", "run"),

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,7 +88,7 @@ std::vector<BadScene> bad_scenes() {
        {"bad.yaml:8: damping.model: found 'locall', expected one of local, viscous, none (did you mean 'local'?)"}},
       // dt_crit of a 7 mm, 500 kg/m^3 ball on a wall, kn = ks = 2000 N/m: 2 / sqrt(3.5 ks / m) = 2.265e-4 s
       {"dt above the critical step", with_line(18, "  dt: 1.0e-3"),
-       {"bad.yaml:18: time.dt: found '1.0e-3', expected a time step <= dt_crit = 0.000226", "force_dt"}},
+       {"bad.yaml:18: time.dt: found '1.0e-3', expected a time step <= dt_crit = 6.539", "force_dt"}},
   };
 }
 
@@ -99,7 +100,7 @@ TEST_CASE("the reference scene parses", "[unit][scene]") {
   REQUIRE(s.walls.size() == 1);
   REQUIRE(s.steps == 10);
   REQUIRE(s.config.dt == 1e-5);
-  REQUIRE(s.dt_critical == Approx(2.2653e-4).epsilon(1e-4));
+  REQUIRE(s.dt_critical == Approx(2.2653e-4 / std::sqrt(12.0)).epsilon(1e-4));  // 2 / sqrt(3.5 ks / m) / sqrt(12)
 }
 
 TEST_CASE("bad scenes throw SceneError naming file, line and key", "[unit][scene]") {

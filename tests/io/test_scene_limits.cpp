@@ -98,7 +98,7 @@ TEST_CASE("inf, infinity, nan, .inf and 1e400 are refused in every section", "[u
        "particles[0].ball.position[1]: found '1e400', expected a finite number"},
       {"steps: 1400 ", "duration: nan ", "time.duration: found 'nan', expected a finite number >= 0"},
       {"steps: 1400 ", "steps: inf ", "time.steps: found 'inf', expected a finite number: an integer >= 0"},
-      {"dt_fraction: 0.2", "dt_fraction: -.inf", "time.dt_fraction: found '-.inf', expected a finite number in (0, 1]"},
+      {"dt_fraction: 0.7", "dt_fraction: -.inf", "time.dt_fraction: found '-.inf', expected a finite number in (0, 1]"},
       {"bin_width: 0.020", "bin_width: .NaN", "measurements.bin_width: found '.NaN', expected a finite number > 0"},
       {"z_range: [0.0, 0.160]", "z_range: [-infinity, 0.160]",
        "measurements.z_range[0]: found '-infinity', expected a finite number"},
@@ -110,13 +110,13 @@ TEST_CASE("inf, infinity, nan, .inf and 1e400 are refused in every section", "[u
 
 TEST_CASE("derived counts are checked after the derivation, naming the key written", "[unit][scene][limits]") {
   check_cases({
-      // dt = 0.2 dt_crit = 3.2e-5 s: 1e15 s is 3e19 steps, above the cap of time.steps
+      // dt = 0.7 dt_crit = 3.2e-5 s: 1e15 s is 3e19 steps, above the cap of time.steps
       {"steps: 1400 ", "duration: 1e15 ",
-       "time.duration: found '1e15', expected a run of at most 9e+15 steps, as time.steps (2.88"},
-      // a revolution at 4 pi rad/s is 15600 steps: 1e-9 of it rounds to no step at all
+       "time.duration: found '1e15', expected a run of at most 9e+15 steps, as time.steps (2.91"},
+      // a revolution at 4 pi rad/s is 15400 steps: 1e-9 of it rounds to no step at all
       {"window_steps: 300", "window_revolutions: 1e-9",
        "measurements.window_revolutions: found '1e-9', expected a window of 1 to 1e+15 steps, as "
-       "measurements.window_steps (one revolution at 12.5664 rad/s is 15607.8 steps of 3.20352e-05 s); this one is 0 "
+       "measurements.window_steps (one revolution at 12.5664 rad/s is 15447.8 steps of 3.23672e-05 s); this one is 0 "
        "steps"},
       {"window_steps: 300", "window_revolutions: 1e12",
        "measurements.window_revolutions: found '1e12', expected a window of 1 to 1e+15 steps"},
@@ -199,7 +199,7 @@ TEST_CASE("every numeric key of the reference scenes refuses inf, naming that ke
     REQUIRE(at != std::string::npos);
     extended.replace(at, old.size(), now);
   }
-  scenes.push_back(tiny_press_with("dt_fraction: 0.2", "dt: 1e-5"));
+  scenes.push_back(tiny_press_with("dt_fraction: 0.7", "dt: 1e-5"));
   std::size_t tried = 0;
   for (const std::string& scene : scenes) {
     REQUIRE_NOTHROW(parse_scene(scene, "reference.yaml"));

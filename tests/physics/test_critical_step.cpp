@@ -1,8 +1,8 @@
-/// The critical time step: central differences are stable for every contact mode while w dt < 2. For a
-/// ball on a wall the stiffest mode is the sticking tangential spring coupled to rotation,
-/// 1/m_eff = 1/m + R^2/I = 3.5/m, so dt_crit = 2 / sqrt(3.5 ks / m) (ARCHITECTURE.md §4; O'Sullivan &
-/// Bray 2004 for the rotational contribution). Just below it the run stays bounded; just above it the
-/// guards stop the run and say so.
+/// The limit of one contact alone: central differences are stable for every contact mode while w dt < 2.
+/// For a ball on a wall the stiffest mode is the sticking tangential spring coupled to rotation,
+/// 1/m_eff = 1/m + R^2/I = 3.5/m, so the limit is 2 / sqrt(3.5 ks / m) (ARCHITECTURE.md "Time step";
+/// O'Sullivan & Bray 2004 for the rotational contribution). Just below it the run stays bounded; just
+/// above it the guards stop the run and say so. The scene's dt_crit is the packed-bed bound below it.
 #include <cmath>
 #include <iomanip>
 #include <string>
@@ -29,8 +29,7 @@ Simulation excited_ball(double dt_fraction, double max_energy_residual, double n
   ParticleStore p;
   p.add(Vec3(0.0, 0.0, kRadius - (1.0 + normal_excitation) * static_overlap), Vec3(1e-3, 0.0, 0.0), kRadius,
         kDensity);
-  const Simulation probe(config, p, {floor_plane()});
-  config.dt = dt_fraction * probe.critical_dt();  // set directly: no scene refusal involved
+  config.dt = dt_fraction * scene_single_contact_dt(config, p, 1);  // set directly: no scene refusal involved
   return Simulation(config, p, {floor_plane()});
 }
 
@@ -61,14 +60,18 @@ Bounds run_bounded(Simulation& sim, int steps) {
 
 }  // namespace
 
-TEST_CASE("dt_crit of a ball on a wall is 2 / sqrt(3.5 ks / m)", "[physics][stability]") {
+TEST_CASE("the one-contact limit of a ball on a wall is 2 / sqrt(3.5 ks / m), dt_crit that / sqrt(12)",
+          "[physics][stability]") {
   single_thread();
   const Simulation sim = excited_ball(1.0, 0.05, 0.0);
-  CHECK(sim.critical_dt() == Approx(2.0 / std::sqrt(3.5 * kStiffness / kMass)).epsilon(1e-12));
-  CHECK(sim.critical_dt() == Approx(2.2653e-4).epsilon(1e-4));
+  const double single = sim.config().dt;  // 1.0 of the one-contact limit
+  CHECK(single == Approx(2.0 / std::sqrt(3.5 * kStiffness / kMass)).epsilon(1e-12));
+  CHECK(single == Approx(2.2653e-4).epsilon(1e-4));
+  // Equal balls: 12 bodies can touch one at once (core/time_step.hpp, max_touching_partners).
+  CHECK(sim.critical_dt() == Approx(single / std::sqrt(12.0)).epsilon(1e-12));
 }
 
-TEST_CASE("0.98 dt_crit stays bounded with the contact sticking", "[physics][stability]") {
+TEST_CASE("0.98 of the one-contact limit stays bounded with the contact sticking", "[physics][stability]") {
   single_thread();
   const int steps = 50000;  // 11 s, ~4000 periods of the normal mode
   // 0.5: the overlap swings between 0.5 and 1.5 times the static one, so the normal force never
@@ -99,7 +102,7 @@ TEST_CASE("0.98 dt_crit stays bounded with the contact sticking", "[physics][sta
   }
 }
 
-TEST_CASE("1.05 dt_crit is stopped by a guard naming dt_crit and a suggested dt", "[physics][stability]") {
+TEST_CASE("1.05 of the one-contact limit is stopped by a guard naming dt_crit and a suggested dt", "[physics][stability]") {
   single_thread();
   for (const double normal_excitation : {0.5, 0.0}) {
     for (const double residual_limit : {1e6, 0.05}) {
@@ -138,7 +141,7 @@ TEST_CASE("no guard trips at the apex of a free flight", "[physics][stability]")
   CHECK(sim.step_count() == 3000);
 }
 
-TEST_CASE("investigation: 0.98 dt_crit with the normal force vanishing each period", "[.][investigation]") {
+TEST_CASE("investigation: 0.98 of the one-contact limit with the normal force vanishing each period", "[.][investigation]") {
   // Not part of the suite (hidden tag): with an overlap swinging between 0 and twice the static one the
   // Coulomb cap mu Fn collapses at the top of every normal period; at w dt = 1.96 the sticking spring
   // reverses within a step, the cap truncates it and the contact law books negative slip work, and the

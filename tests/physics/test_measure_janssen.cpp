@@ -37,6 +37,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include "core/time_step.hpp"
 #include "physics/fill.hpp"
 #include "physics/press_measurements.hpp"
 #include "physics/servo_controller.hpp"
@@ -107,7 +108,7 @@ TEST_CASE("Janssen: the axial stress of a creeping column decays as exp(-4 mu_w 
   config.damping = DampingModel::local;
   config.local_damping = 0.14;
   config.gravity = Vec3::Zero();
-  config.dt = 0.2 * scene_critical_dt(config, particles, walls.size());
+  config.dt = kDefaultDtFraction * scene_critical_dt(config, particles, walls.size());
   // Without gravity the balls start at rest and the ledger's energy scale is zero: the onset error of
   // the piston's first contact (of the order of that contact's own energy) would trip the default
   // residual guard (0.05 of the scale) at step 12. The ledger is not what this test checks.

@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 #include <omp.h>
 
+#include "core/time_step.hpp"
 #include "physics/fill.hpp"
 #include "physics/press_measurements.hpp"
 #include "physics/servo_controller.hpp"
@@ -40,7 +41,7 @@ struct Cylinder {
 /// Casing R = 20 mm from z = -0.05 to 0.25 m, a fixed bottom cover at z = 0 (facing +z) and the servo
 /// cover at the top of a loose random fill (facing -z, so opening moves it to +z: direction +1).
 /// Table 1 material: kn = ks = 2000 N/m, mu = 0.1, local damping 0.14, gravity 9.81 m/s^2 across the
-/// axis (-y, as in the press), dt = 0.2 dt_crit.
+/// axis (-y, as in the press), dt = 0.7 dt_crit (the default).
 Cylinder make_cylinder(double target_pressure) {
   std::vector<Wall> walls(3);
   walls[kCasing].name = "casing";
@@ -68,7 +69,7 @@ Cylinder make_cylinder(double target_pressure) {
   config.damping = DampingModel::local;
   config.local_damping = 0.14;
   config.gravity = Vec3(0.0, -9.81, 0.0);
-  config.dt = 0.2 * scene_critical_dt(config, particles, walls.size());
+  config.dt = kDefaultDtFraction * scene_critical_dt(config, particles, walls.size());
   Simulation sim(config, particles, walls);
   ServoSettings s;
   s.wall = kTop;

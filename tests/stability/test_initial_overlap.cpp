@@ -4,6 +4,7 @@
 /// the end of every step (initialise() checks nothing), so "first step" means step() number 1.
 #include <catch2/catch.hpp>
 
+#include "core/time_step.hpp"
 #include "io/scene.hpp"
 #include "stability_support.hpp"
 
@@ -28,7 +29,7 @@ SimulationConfig config(GuardAction action = GuardAction::stop) {
   SimulationConfig c = reference_config();
   c.guards.max_overlap_fraction = 0.5;
   c.guards.action = action;
-  c.dt = 0.2 * Simulation(c, overlapping_pair(), {}).critical_dt();
+  c.dt = kDefaultDtFraction * Simulation(c, overlapping_pair(), {}).critical_dt();
   return c;
 }
 
@@ -90,7 +91,7 @@ TEST_CASE("a ball overlapping a wall by 0.6 R is stopped at the first step, nami
   p.add(Vec3(0.0, kRadius - kOverlap, 0.0), Vec3::Zero(), kRadius, kDensity);
   const std::vector<Wall> walls{plane_wall("floor", Vec3::Zero(), Vec3::UnitY())};
   SimulationConfig c = reference_config();
-  c.dt = 0.2 * Simulation(c, p, walls).critical_dt();
+  c.dt = kDefaultDtFraction * Simulation(c, p, walls).critical_dt();
   Simulation sim(c, p, walls);
   const Outcome o = run_bounded(sim, 1000);
   STABILITY_INFO(o.describe());

@@ -23,6 +23,7 @@
 /// all the same, so that only the overlap guard can stop it.
 #include <catch2/catch.hpp>
 
+#include "core/time_step.hpp"
 #include "stability_support.hpp"
 
 using namespace pressdem;
@@ -92,7 +93,7 @@ Squeeze squeeze(double beta, double friction, double cover_speed, double max_ene
   s.config.particle_contact.friction = s.config.wall_contact.friction = friction;
   s.config.guards.max_overlap_fraction = kLimit;
   s.config.guards.max_energy_residual = max_energy_residual;
-  s.config.dt = 0.2 * Simulation(s.config, s.particles, s.walls).critical_dt();
+  s.config.dt = kDefaultDtFraction * Simulation(s.config, s.particles, s.walls).critical_dt();
   return s;
 }
 

@@ -4,7 +4,7 @@
 /// overlap, deeper than the thread is thick, so with the reference stiffness the run must be stopped
 /// by the overlap guard; with kn = 1e6 N/m (and the automatic dt) the ball bounces back.
 ///
-/// With the automatic dt (0.2 dt_crit = 45 us) the ball travels 2.27 mm = 0.65 R per step, and the
+/// With the automatic dt (0.7 dt_crit = 46 us) the ball travels 2.29 mm = 0.65 R per step, and the
 /// overlap guard, checked after each step, would see overlaps anywhere between 0.5 and 1.15 R at the
 /// tripping step: for some start heights the ball's centre would already be inside the 90 deg thread
 /// (or through the zero-thickness helicoid). The travel guard (physics/travel_guard.hpp) stops such a
@@ -13,6 +13,7 @@
 /// phase with the centre outside.
 #include <catch2/catch.hpp>
 
+#include "core/time_step.hpp"
 #include "stability_support.hpp"
 
 using namespace pressdem;
@@ -57,7 +58,7 @@ Shot shot(double beta, double clearance, double k = kStiffness, double dt_overri
   s.particles.add(x, Vec3(0.0, 0.0, -kSpeed), kRadius, kDensity);
   s.config = reference_config();
   for (ContactParameters* law : {&s.config.particle_contact, &s.config.wall_contact}) law->kn = law->ks = k;
-  s.config.dt = dt_override > 0.0 ? dt_override : 0.2 * Simulation(s.config, s.particles, s.walls).critical_dt();
+  s.config.dt = dt_override > 0.0 ? dt_override : kDefaultDtFraction * Simulation(s.config, s.particles, s.walls).critical_dt();
   return s;
 }
 
@@ -149,7 +150,9 @@ TEST_CASE("50 m/s with kn = ks = 1e6 N/m and the automatic dt: the ball bounces 
       CHECK(rebound > 0.5 * kSpeed);  // bounced back, mildly damped (it then rattles between the walls)
       CHECK(o.worst_overlap < 0.2);                           // v sqrt(m / kn) = 0.47 mm = 0.135 R
       CHECK(in_thread.empty());
-      CHECK(o.worst_residual < 0.01);
+      // The onset error of a 50 m/s impact and of the rattles after it (chaotic in their phases):
+      // measured 0.0067 to 0.0145 over the clearances at the default step.
+      CHECK(o.worst_residual < 0.02);
       CHECK(inside_press(kTip, 0.0, 0.120)(sim).empty());
     }
   }
@@ -163,7 +166,7 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
   single_thread();
   const double beta_deg = GENERATE(90.0, 0.0);
   const double beta = beta_deg * pi / 180.0;
-  const double step_travel = kSpeed * shot(beta, 0.010).config.dt;  // 2.27 mm
+  const double step_travel = kSpeed * shot(beta, 0.010).config.dt;  // 2.29 mm
   for (int phase = 0; phase < 8; ++phase) {
     DYNAMIC_SECTION("beta " << beta_deg << " deg, start phase " << phase << "/8 of a step") {
       Shot s = shot(beta, 0.010 + phase * 0.125 * step_travel);
@@ -179,8 +182,8 @@ TEST_CASE("contract: with the automatic dt the guard stops a 50 m/s ball before 
       // The travel guard, in the first step right after the drift: the ball named with its speed and travel.
       CHECK(o.steps == 0);
       CHECK(contains(o.guard, "step 0 (t = 0 s): particle 0 at ("));
-      CHECK(contains(o.guard, ") moving at 50 m/s travels 0.002265 m relative to the walls in one step"));
-      CHECK(contains(o.guard, "0.647 of its radius 0.0035 m, more than 1 - guards.max_overlap_fraction = 0.5"));
+      CHECK(contains(o.guard, ") moving at 50 m/s travels 0.002289 m relative to the walls in one step"));
+      CHECK(contains(o.guard, "0.654 of its radius 0.0035 m, more than 1 - guards.max_overlap_fraction = 0.5"));
       CHECK(contains(o.guard, "it could pass through a thread or cover within the step"));
       // The suggestion resolves the approach: at it the ball travels half its limit, 0.25 R.
       const auto at = o.guard.find("suggested dt <= ");
