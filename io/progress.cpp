@@ -17,9 +17,9 @@ double Progress::elapsed_seconds() const {
 void Progress::update(std::uint64_t step, const std::string& figure) {
   if (!started_) {
     started_ = true;
-    start_step_ = step;
     start_ = std::chrono::steady_clock::now();
     next_report_ = step;
+    recent_.add(step, 0.0);
   }
   if (quiet_ || total_ == 0 || step < next_report_) return;
   // Terminal: check the clock every 64 steps, redraw twice a second. Logs: every 5 %.
@@ -28,8 +28,8 @@ void Progress::update(std::uint64_t step, const std::string& figure) {
   const auto now = std::chrono::steady_clock::now();
   if (terminal_ && std::chrono::duration<double>(now - last_print_).count() < 0.5 && step < total_) return;
   last_print_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(step - start_step_) / elapsed : 0.0;
+  recent_.add(step, std::chrono::duration<double>(now - start_).count());
+  const double rate = recent_.steps_per_second();
   const double eta = rate > 0 ? static_cast<double>(total_ - std::min(step, total_)) / rate : 0.0;
   std::printf("%s%5.1f %%  t = %.4f s  %.0f steps/s  ETA %.0f s%s%s%s", terminal_ ? "\r" : "",
               100.0 * static_cast<double>(step) / static_cast<double>(total_), static_cast<double>(step) * dt_, rate,

@@ -44,6 +44,11 @@ pressdem_add_test(unit_text_escape
   LABELS unit
   LIBS pressdem_io)
 
+pressdem_add_test(unit_recent_rate
+  SOURCES test_recent_rate.cpp
+  LABELS unit
+  LIBS pressdem_io)
+
 pressdem_add_test(unit_folder_lock
   SOURCES test_folder_lock.cpp
   LABELS unit
