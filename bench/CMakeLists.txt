@@ -11,3 +11,6 @@ target_link_libraries(press_throughput PRIVATE pressdem_io)
 
 add_executable(accuracy_trade accuracy_trade.cpp)
 target_link_libraries(accuracy_trade PRIVATE pressdem_io)
+
+add_executable(export_liggghts_state export_liggghts_state.cpp)
+target_link_libraries(export_liggghts_state PRIVATE pressdem_io)

@@ -1,81 +1,52 @@
-/// Whole-scene throughput of a press scene in the flowing state:
-///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads]
-/// Builds the scene, turns the worm for `warmup_steps` (default 2000) so the fill flows, then for
-/// each thread count of `threads` (comma-separated single digits, default 1,2) times `timed_steps`
-/// (default 1000) from that same state `repeats` times (default 5). One JSON line per run, then median/min/max particle-steps per second and the cost
-/// per particle-step split into phases (ns), measurements included when the scene asks for them.
+/// Whole-scene throughput of a press scene:
+///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s]
+/// Times `timed_steps` (default 1000) `repeats` times (default 5) for each thread count of `threads`
+/// (comma-separated single digits, default 1,2) from the same state each time. The states: with
+/// consolidated_s > 0, first the consolidated one (the scene run for consolidated_s seconds under its
+/// servo, bench/consolidated_state.hpp, cached in states/ beside this executable), then the early one
+/// (the worm turned for `warmup_steps`, default 2000, after the fill). One JSON line per run (its
+/// "state" names which), then per state and thread count the median/min/max particle-steps per second
+/// and the cost per particle-step split into phases (ns), measurements included when the scene asks.
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "bench/consolidated_state.hpp"
+#include "bench/press_rig.hpp"
 #include "bench/thread_counts.hpp"
-#include "io/scene.hpp"
-#include "physics/helicoid_sectors.hpp"
-#include "physics/press_measurements.hpp"
-#include "physics/servo_controller.hpp"
 
 namespace {
 
 using namespace pressdem;
+using pressdem::bench::PressRig;
 
-/// Servo covers and measurements wired as the run driver does.
-struct Rig {
-  explicit Rig(const Scene& scene) : sim(scene.config, scene.particles, scene.walls), measurements(settings(scene)) {
-    for (const ServoSettings& s : scene.servos) servos.emplace_back(s, sim.config().skin, scene.config.dt);
-    if (!servos.empty()) sim.set_controller(&servos.front());
-    if (scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);
-  }
-  MeasurementSettings settings(const Scene& scene) {
-    MeasurementSettings ms = scene.measurements;
-    if (scene.sectors.worm_wall >= 0) {
-      const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
-      ms.helicoid_wall = w;
-      ms.sector_area = helicoid_sector_areas(scene.walls[w], turns);
-      ms.sector_of = [this, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
-    }
-    return ms;
-  }
-  Simulation sim;
-  PressMeasurements measurements;
-  std::vector<ServoController> servos;
-};
+/// The folder of this executable (the cache of consolidated states lives beside it).
+std::string executable_folder() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
+}
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads]\n");
-    return 2;
-  }
-  const Scene scene = read_scene(argv[1]);
-  const int warmup = argc > 2 ? std::atoi(argv[2]) : 2000;
-  const int steps = argc > 3 ? std::atoi(argv[3]) : 1000;
-  const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
-
-  Rig warm(scene);
-  warm.sim.initialise();
-  warm.measurements.start(warm.sim);
-  for (int s = 0; s < warmup; ++s) {
-    warm.sim.step();
-    if (scene.measure) warm.measurements.after_step(warm.sim);
-  }
-  const SimulationState flowing = warm.sim.save_state();
-  const std::size_t n = flowing.particles.size();
-  std::printf("scene %s: %zu balls, dt %.3g s, %d warm-up steps, %d timed steps\n", scene.name.c_str(), n,
-              scene.config.dt, warmup, steps);
-
-  for (int threads : bench::thread_counts(argc > 5 ? argv[5] : "1,2")) {
+/// Times the scene from `start` for each thread count and prints the runs and their summary.
+void time_state(const Scene& scene, const char* label, const RunState& start, int steps, int repeats,
+                const std::vector<int>& thread_counts) {
+  const std::size_t n = start.simulation.particles.size();
+  for (int threads : thread_counts) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
     PhaseTimes split;
     for (int r = 0; r < repeats; ++r) {
-      Rig rig(scene);
-      rig.sim.restore_state(flowing);
+      PressRig rig(scene, true);
+      rig.sim.restore_state(start.simulation);
+      for (std::size_t k = 0; k < rig.servos.size() && k < start.servos.size(); ++k) rig.servos[k].restore(start.servos[k]);
       rig.measurements.start(rig.sim);
       const auto t0 = std::chrono::steady_clock::now();
       double measure = 0.0;
@@ -95,22 +66,63 @@ int main(int argc, char** argv) {
       split.pair_contacts += t.pair_contacts / repeats;
       split.integration += t.integration / repeats;
       split.measurements += t.measurements / repeats;
-      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"threads\":%d,\"atoms\":%zu,\"steps\":%d,\"seconds\":%.4f,"
-                  "\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,\"pairs_per_ball\":%.2f,"
-                  "\"rebuilds\":%zu}\n",
-                  scene.name.c_str(), threads, n, steps, seconds, rate,
-                  static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
+      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"threads\":%d,\"atoms\":%zu,"
+                  "\"steps\":%d,\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,"
+                  "\"pairs_per_ball\":%.2f,\"rebuilds\":%zu}\n",
+                  scene.name.c_str(), label, static_cast<unsigned long long>(start.simulation.step), threads, n, steps,
+                  seconds, rate, static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
                   static_cast<double>(rig.sim.neighbours().pair_count()) / static_cast<double>(n),
                   rig.sim.neighbours().rebuild_count());
+      std::fflush(stdout);
     }
     std::sort(rates.begin(), rates.end());
     const double per = 1e9 / (static_cast<double>(n) * steps);
-    std::printf("%s, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs)\n", scene.name.c_str(),
-                threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats);
+    std::printf("%s, %s state, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs)\n",
+                scene.name.c_str(), label, threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats);
     std::printf("  cost per particle-step (ns): neighbours %.1f, particle contacts %.1f, wall contacts %.1f, "
                 "integration %.1f, measurements %.1f\n",
                 split.neighbours * per, split.pair_contacts * per, split.wall_contacts * per, split.integration * per,
                 split.measurements * per);
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr,
+                 "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s]\n");
+    return 2;
+  }
+  const Scene scene = read_scene(argv[1]);
+  const int warmup = argc > 2 ? std::atoi(argv[2]) : 2000;
+  const int steps = argc > 3 ? std::atoi(argv[3]) : 1000;
+  const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
+  const std::vector<int> threads = bench::thread_counts(argc > 5 ? argv[5] : "1,2");
+  const double consolidated_s = argc > 6 ? std::atof(argv[6]) : 0.0;
+  if (steps < 1 || repeats < 1 || warmup < 0 || !(consolidated_s >= 0.0)) {
+    std::fprintf(stderr, "press_throughput: timed_steps and repeats must be >= 1, warmup_steps and consolidated_s >= 0\n");
+    return 2;
+  }
+  std::printf("scene %s: %zu balls, dt %.3g s, %d timed steps; states: %s%d warm-up steps after the fill\n",
+              scene.name.c_str(), scene.particles.size(), scene.config.dt, steps,
+              consolidated_s > 0.0 ? (std::to_string(consolidated_s) + " s under the servo, ").c_str() : "", warmup);
+  std::fflush(stdout);
+
+  if (consolidated_s > 0.0) {
+    const RunState consolidated = bench::consolidated_state(scene, consolidated_s, executable_folder() + "/states");
+    time_state(scene, "consolidated", consolidated, steps, repeats, threads);
+  }
+  PressRig warm(scene, true);
+  warm.sim.initialise();
+  warm.measurements.start(warm.sim);
+  for (int s = 0; s < warmup; ++s) {
+    warm.sim.step();
+    if (scene.measure) warm.measurements.after_step(warm.sim);
+  }
+  RunState early;
+  early.simulation = warm.sim.save_state();
+  for (const ServoController& s : warm.servos) early.servos.push_back(s.state());
+  time_state(scene, "early", early, steps, repeats, threads);
   return 0;
 }

@@ -12,6 +12,10 @@
 #                      ignored by git); each run's screen output is kept there
 #   NBALLS=50000 GROW=2000 SETTLE=5000 WARMUP=200 DT=1e-5 SKIN=0.0005   scene/phase settings
 #   RES_DEG=3          angular resolution of the STL meshes (degrees)
+#   STATE_S=S          instead of the fill: start from pressdem's state of SCENE after S seconds under
+#                      the servo (the consolidated state that build/bench/press_throughput times with
+#                      its 6th argument S), exported by BUILD/bench/export_liggghts_state;
+#                      SCENE=configs/press_2mm.yaml, BUILD=build (NBALLS, GROW, SETTLE, WARMUP unused)
 #
 # Prints one JSON line per run
 #   {"code":"liggghts","case":"press_2mm","ranks":N,"atoms":A,"steps":S,"seconds":T,
@@ -36,6 +40,9 @@ warmup="${WARMUP:-200}"
 dt="${DT:-1e-5}"
 skin="${SKIN:-0.0005}"
 res_deg="${RES_DEG:-3}"
+state_s="${STATE_S:-}"
+scene="${SCENE:-$root/configs/press_2mm.yaml}"
+build="${BUILD:-$root/build}"
 
 die() { echo "run_liggghts_press.sh: $*" >&2; exit 1; }
 
@@ -57,6 +64,14 @@ echo "# nsteps $nsteps; repeat $repeat; ranks: $ranks; balls $nballs; grow $grow
 
 "$python" "$here/make_press_stl.py" --out "$work/meshes" --res-deg "$res_deg" > "$work/meshes/make_press_stl.log" ||
   die "make_press_stl.py failed"
+if [[ -n "$state_s" ]]; then
+  exporter="$build/bench/export_liggghts_state"
+  [[ -x "$exporter" ]] || die "no $exporter (build it: cmake --build $build --target export_liggghts_state)"
+  "$exporter" "$scene" "$state_s" "$work/state" >&2 || die "export_liggghts_state failed"
+  worm_deg="$(sed -n 's/^worm_deg //p' "$work/state/state.vars")"
+  cover_dz="$(sed -n 's/^cover_dz //p' "$work/state/state.vars")"
+  echo "# from state: $scene after $state_s s (worm $worm_deg deg, cover dz $cover_dz m)" >&2
+fi
 echo "# meshes: $work/meshes ($(sed -n 's/.*"triangles": \({[^}]*}\).*/\1/p' "$work/meshes/make_press_stl.log"))" >&2
 
 results="$work/results.jsonl"
@@ -65,17 +80,23 @@ for n in $ranks; do
   for ((i = 1; i <= repeat; i++)); do
     out="$work/liggghts_press_np${n}_run${i}.txt"
     echo "# np $n run $i ... (output: $out)" >&2
+    if [[ -n "$state_s" ]]; then
+      args=(-in "$here/liggghts_press_from_state.in" -var data "$work/state/state.data"
+            -var worm_deg "$worm_deg" -var cover_dz "$cover_dz")
+    else
+      args=(-in "$here/liggghts_press.in" -var nballs "$nballs" -var grow "$grow" -var settle "$settle"
+            -var warmup "$warmup")
+    fi
     if ! (cd "$work" && "$mpirun" --allow-run-as-root --oversubscribe -np "$n" \
-            "$liggghts" -in "$here/liggghts_press.in" -log none \
-            -var meshdir "$work/meshes" -var nballs "$nballs" -var grow "$grow" -var settle "$settle" \
-            -var warmup "$warmup" -var nsteps "$nsteps" -var dt "$dt" -var skin "$skin" \
+            "$liggghts" "${args[@]}" -log none -var peerdir "$here" -var meshdir "$work/meshes" \
+            -var nsteps "$nsteps" -var dt "$dt" -var skin "$skin" \
             > "$out" 2>&1); then
       grep -a 'ERROR' "$out" >&2 || tail -20 "$out" >&2
       die "LIGGGHTS failed (np $n run $i), see $out"
     fi
     grep -aq '^PRESS: done' "$out" || die "run did not finish (np $n run $i), see $out"
     # Loop time of T on P procs for S steps with A atoms, one per phase
-    awk -v n="$n" -v want="$n" '
+    awk -v n="$n" -v want="$n" -v state="${state_s:+consolidated}" '
       /^PRESS: phase / { ph = $3 }
       /^PRESS: inserted / { ins = $3 }
       /^PRESS: before timed:/ { vz0 = $5; z0 = $7 }
@@ -84,8 +105,10 @@ for n in $ranks; do
       END {
         if (!("timed" in T)) { print "no timed Loop time line" > "/dev/stderr"; exit 1 }
         if (P["timed"] != want) { print "ran on " P["timed"] " procs, asked for " want > "/dev/stderr"; exit 1 }
-        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"ranks\":%d,\"atoms\":%d,\"steps\":%d,\"seconds\":%.6g,\"particle_steps_per_s\":%.6g,",
-               n, A["timed"], S["timed"], T["timed"], A["timed"] * S["timed"] / T["timed"]
+        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"state\":\"%s\",\"ranks\":%d,\"atoms\":%d,\"steps\":%d,\"seconds\":%.6g,\"particle_steps_per_s\":%.6g",
+               state == "" ? "early" : state, n, A["timed"], S["timed"], T["timed"], A["timed"] * S["timed"] / T["timed"]
+        if (state != "") { printf "}\n"; exit 0 }
+        printf ","
         printf "\"inserted\":%d,\"insert_seconds\":%.6g,\"grow_steps\":%d,\"grow_seconds\":%.6g,\"settle_steps\":%d,\"settle_seconds\":%.6g,",
                ins, T["insert"], S["grow"], T["grow"], S["settle"], T["settle"]
         printf "\"warmup_steps\":%d,\"warmup_seconds\":%.6g,\"vz_mean_before\":%.4g,\"vz_mean_after\":%.4g,\"z_mean_before\":%.8g,\"z_mean_after\":%.8g,\"vmax_after\":%.4g}\n",

@@ -12,7 +12,9 @@
 # environment: BUILD=build (pressdem build folder), SKIP_BED=1 or SKIP_PRESS=1 to leave a part out,
 #   PRESS_STEPS=2000 (timed steps of both press runs), OUT=FILE (default build-peers/same_run.jsonl),
 #   OMP_PROC_BIND=close and OMP_PLACES=cores for pressdem (its threads bound to cores, as mpirun binds
-#   the peers' ranks)
+#   the peers' ranks), STATE_S=S to time both press codes from pressdem's consolidated state after S s
+#   under the servo (run_liggghts_press.sh and press_throughput's 6th argument; the first run computes
+#   and caches it, minutes)
 #
 # Writes every JSON line of every run to OUT, prints the medians side by side with the ratios.
 set -euo pipefail
@@ -62,30 +64,34 @@ if [[ -z "${SKIP_BED:-}" ]]; then
 fi
 if [[ -z "${SKIP_PRESS:-}" ]]; then
   echo "# press 2 mm: LIGGGHTS" >&2
-  "$here/run_liggghts_press.sh" "$steps" "$press_repeat" | tee -a "$out" >&2
+  STATE_S="${STATE_S:-}" BUILD="$build" "$here/run_liggghts_press.sh" "$steps" "$press_repeat" | tee -a "$out" >&2
   echo "# press 2 mm: pressdem" >&2
-  "${bind[@]}" "$build/bench/press_throughput" "$root/configs/press_2mm.yaml" 500 "$steps" "$repeat" | grep '^{' | tee -a "$out" >&2
+  "${bind[@]}" "$build/bench/press_throughput" "$root/configs/press_2mm.yaml" 500 "$steps" "$repeat" 1,2 \
+    ${STATE_S:+"$STATE_S"} | grep '^{' | tee -a "$out" >&2
 fi
 echo "# done $(date -u +%Y-%m-%dT%H:%M:%SZ); load: $(cut -d' ' -f1-3 /proc/loadavg); cache line between the cores: $(handover)" | tee -a "$out" >&2
 
 "$python" - "$out" <<'EOF'
 import json, statistics, sys
 runs = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{") and '"summary"' not in l]
-def rates(code, case, n):
-    """Particle-steps/s of every run of one code, case and thread/rank count, in run order."""
+def rates(code, case, n, state="early"):
+    """Particle-steps/s of every run of one code, case, state and thread/rank count, in run order."""
     key = "threads" if code == "pressdem" else "ranks"
-    return [x["particle_steps_per_s"] for x in runs if x["code"] == code and x["case"] == case and x.get(key) == n]
-def median(code, case, n):
-    r = rates(code, case, n)
+    return [x["particle_steps_per_s"] for x in runs
+            if x["code"] == code and x["case"] == case and x.get(key) == n and x.get("state", "early") == state]
+def median(code, case, n, state="early"):
+    r = rates(code, case, n, state)
     return (statistics.median(r), min(r), max(r), len(r)) if r else None
 print("case        n   pressdem median (min..max, runs)        peer median (min..max, runs)            ratio")
 for case, peer in (("bed", "lammps"), ("press_2mm", "liggghts")):
-    for n in (1, 2):
-        a, b = median("pressdem", case, n), median(peer, case, n)
-        if not a or not b:
-            continue
-        print(f"{case:10s} {n:2d}   {a[0]:.3e} ({a[1]:.3e}..{a[2]:.3e}, {a[3]})   "
-              f"{peer} {b[0]:.3e} ({b[1]:.3e}..{b[2]:.3e}, {b[3]})   {a[0] / b[0]:.2f}x")
+    for state in ("early", "consolidated"):
+        for n in (1, 2):
+            a, b = median("pressdem", case, n, state), median(peer, case, n, state)
+            if not a or not b:
+                continue
+            label = case if state == "early" else case + " (consolidated)"
+            print(f"{label:10s} {n:2d}   {a[0]:.3e} ({a[1]:.3e}..{a[2]:.3e}, {a[3]})   "
+                  f"{peer} {b[0]:.3e} ({b[1]:.3e}..{b[2]:.3e}, {b[3]})   {a[0] / b[0]:.2f}x")
     if case == "bed":  # the rounds pair each LAMMPS run with the pressdem run right after it
         for n in (1, 2):
             ours, theirs = rates("pressdem", case, n), rates(peer, case, n)

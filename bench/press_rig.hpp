@@ -1,0 +1,36 @@
+#pragma once
+/// A press scene's simulation with its servo cover and measurements wired as the run driver wires
+/// them, for the press benchmarks.
+#include <vector>
+
+#include "io/scene.hpp"
+#include "physics/helicoid_sectors.hpp"
+#include "physics/press_measurements.hpp"
+#include "physics/servo_controller.hpp"
+
+namespace pressdem::bench {
+
+struct PressRig {
+  /// measure: observe the contacts for the scene's measurements (as a run does when it measures).
+  PressRig(const Scene& scene, bool measure)
+      : sim(scene.config, scene.particles, scene.walls), measurements(settings(scene)) {
+    for (const ServoSettings& s : scene.servos) servos.emplace_back(s, sim.config().skin, scene.config.dt);
+    if (!servos.empty()) sim.set_controller(&servos.front());
+    if (measure && scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);
+  }
+  MeasurementSettings settings(const Scene& scene) {
+    MeasurementSettings ms = scene.measurements;
+    if (scene.sectors.worm_wall >= 0) {
+      const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
+      ms.helicoid_wall = w;
+      ms.sector_area = helicoid_sector_areas(scene.walls[w], turns);
+      ms.sector_of = [this, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
+    }
+    return ms;
+  }
+  Simulation sim;
+  PressMeasurements measurements;
+  std::vector<ServoController> servos;
+};
+
+}  // namespace pressdem::bench
