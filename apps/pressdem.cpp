@@ -25,6 +25,7 @@
 #include "io/scene.hpp"
 #include "io/sweep.hpp"
 #include "io/yaml_map.hpp"
+#include "physics/skin_rule.hpp"
 
 #ifndef PRESSDEM_SOURCE_DIR
 #define PRESSDEM_SOURCE_DIR "."
@@ -52,6 +53,12 @@ void print_derived(const pressdem::Scene& s) {
     min_mass = std::min(min_mass, m);
   }
   const double contact_time = std::numbers::pi * std::sqrt(0.5 * min_mass / s.config.particle_contact.kn);
+  double min_radius = INFINITY, mean_radius = 0.0;
+  for (double r : s.particles.radius) {
+    min_radius = std::min(min_radius, r);
+    mean_radius += r / static_cast<double>(s.particles.size());
+  }
+  const double skin = pressdem::chosen_skin(s.config.skin, min_radius);
   const pressdem::MemoryEstimate memory = pressdem::estimate_memory(s);  // the estimate the reader checks
   std::printf("scene %s (%s)\n", s.name.c_str(), s.file.c_str());
   std::printf("  particles          %zu\n", s.particles.size());
@@ -61,6 +68,10 @@ void print_derived(const pressdem::Scene& s) {
   std::printf("  one contact limit  %.6g s (dt_crit is this / sqrt(partners per ball))\n", s.dt_single_contact);
   std::printf("  dt                 %.6g s (%.3g dt_crit)\n", s.config.dt, s.config.dt / s.dt_critical);
   std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
+  std::printf("  skin               %.6g m%s\n", skin, s.config.skin > 0.0 ? "" : " (chosen: a tenth of the smallest diameter)");
+  std::printf("  list entries       %.3g per ball when packed (solid fraction %.2f, mean radius %.4g m)\n",
+              pressdem::expected_list_entries_per_ball(mean_radius, skin, pressdem::kPackedSolidFraction),
+              pressdem::kPackedSolidFraction, mean_radius);
   std::printf("  steps to run       %llu (%.6g s simulated)\n", static_cast<unsigned long long>(s.steps),
               static_cast<double>(s.steps) * s.config.dt);
   std::printf("  estimated memory   %.3g MiB (%.0f bytes per ball)\n", memory.total() / (1 << 20), memory.bytes_per_ball);

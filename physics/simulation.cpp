@@ -13,6 +13,7 @@
 #include "physics/integrator.hpp"
 #include "physics/ledger_terms.hpp"
 #include "physics/neighbour_upkeep.hpp"
+#include "physics/skin_rule.hpp"
 #include "physics/stability_guards.hpp"
 #include "physics/step_schedule.hpp"
 
@@ -71,7 +72,7 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
   if (engine.walls.size() > kMaxWalls)
     throw std::invalid_argument("at most " + std::to_string(kMaxWalls) + " walls are supported");
   renew_ball_bounds(engine);
-  if (engine.config.skin <= 0.0) engine.config.skin = engine.min_radius > 0.0 ? 0.2 * engine.min_radius : 1e-3;
+  engine.config.skin = chosen_skin(engine.config.skin, engine.min_radius);
   engine.neighbours.set_skin(engine.config.skin);
   if (engine.config.damping != DampingModel::viscous) {
     engine.config.particle_contact.viscous_ratio = 0.0;
