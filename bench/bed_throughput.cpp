@@ -1,4 +1,5 @@
-/// Whole-scene throughput of the dense bed: `bed_throughput [nx ny nz] [repeats] [steps] [threads]`.
+/// Whole-scene throughput of the dense bed: `bed_throughput [nx ny nz] [repeats] [steps] [threads] [skin]`.
+/// skin: the Verlet skin (m; default the bed's 1 mm), for the cost against skin (docs/performance.md).
 /// For each thread count of `threads` (comma-separated single digits, default 1,2): 200 warm-up steps, then `steps` timed steps (default 2000), repeated;
 /// one JSON line per run, then median, min and max particle-steps per second.
 #include <omp.h>
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
             nz = argc > 3 ? std::atoi(argv[3]) : 50;
   const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
   const int steps = argc > 5 ? std::atoi(argv[5]) : 2000;
+  const double skin = argc > 7 ? std::atof(argv[7]) : 0.0;
   for (int threads : bench::thread_counts(argc > 6 ? argv[6] : "1,2")) {
     omp_set_num_threads(threads);
     std::vector<double> rates;
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeats; ++r) {
       const double rss_before = resident_bytes();
       bench::Bed bed = bench::make_bed(nx, ny, nz);
+      if (skin > 0.0) bed.config.skin = skin;
       Simulation sim(bed.config, std::move(bed.particles), std::move(bed.walls));
       sim.initialise();
       sim.run(200);
@@ -58,11 +61,11 @@ int main(int argc, char** argv) {
       const double balls = static_cast<double>(sim.particles().size());
       // Held: what the engine's arrays hold (capacities); resident: growth of the process's RSS over
       // set-up and run (meaningful on the first run only, later runs reuse freed pages).
-      std::printf("{\"code\":\"pressdem\",\"case\":\"bed\",\"threads\":%d,\"atoms\":%zu,\"steps\":%d,"
+      std::printf("{\"code\":\"pressdem\",\"case\":\"bed\",\"skin\":%g,\"threads\":%d,\"atoms\":%zu,\"steps\":%d,"
                   "\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"ns_per_particle_step\":%.2f,"
                   "\"held_bytes_per_ball\":%.0f,\"resident_bytes_per_ball\":%.0f,\"pairs_per_ball\":%.2f,"
                   "\"rebuilds\":%zu}\n",
-                  threads, sim.particles().size(), steps, seconds, rate, 1e9 / rate,
+                  sim.config().skin, threads, sim.particles().size(), steps, seconds, rate, 1e9 / rate,
                   static_cast<double>(sim.memory_bytes()) / balls, (resident_bytes() - rss_before) / balls,
                   static_cast<double>(sim.neighbours().pair_count()) / balls, sim.neighbours().rebuild_count());
     }

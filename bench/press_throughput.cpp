@@ -1,5 +1,5 @@
 /// Whole-scene throughput of a press scene:
-///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s]
+///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s] [skin]
 /// Times `timed_steps` (default 1000) `repeats` times (default 5) for each thread count of `threads`
 /// (comma-separated single digits, default 1,2) from the same state each time. The states: with
 /// consolidated_s > 0, first the consolidated one (the scene run for consolidated_s seconds under its
@@ -7,6 +7,8 @@
 /// (the worm turned for `warmup_steps`, default 2000, after the fill). One JSON line per run (its
 /// "state" names which), then per state and thread count the median/min/max particle-steps per second
 /// and the cost per particle-step split into phases (ns), measurements included when the scene asks.
+/// skin (m, default the scene's): times the same states with another Verlet skin (the states are
+/// those of the scene's own skin), for the cost against skin (docs/performance.md).
 #include <omp.h>
 #include <unistd.h>
 
@@ -66,10 +68,11 @@ void time_state(const Scene& scene, const char* label, const RunState& start, in
       split.pair_contacts += t.pair_contacts / repeats;
       split.integration += t.integration / repeats;
       split.measurements += t.measurements / repeats;
-      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"threads\":%d,\"atoms\":%zu,"
+      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"skin\":%g,\"threads\":%d,\"atoms\":%zu,"
                   "\"steps\":%d,\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,"
                   "\"pairs_per_ball\":%.2f,\"rebuilds\":%zu}\n",
-                  scene.name.c_str(), label, static_cast<unsigned long long>(start.simulation.step), threads, n, steps,
+                  scene.name.c_str(), label, static_cast<unsigned long long>(start.simulation.step), rig.sim.config().skin,
+                  threads, n, steps,
                   seconds, rate, static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
                   static_cast<double>(rig.sim.neighbours().pair_count()) / static_cast<double>(n),
                   rig.sim.neighbours().rebuild_count());
@@ -91,16 +94,17 @@ void time_state(const Scene& scene, const char* label, const RunState& start, in
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
-                 "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s]\n");
+                 "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s] [skin]\n");
     return 2;
   }
-  const Scene scene = read_scene(argv[1]);
+  Scene scene = read_scene(argv[1]);
   const int warmup = argc > 2 ? std::atoi(argv[2]) : 2000;
   const int steps = argc > 3 ? std::atoi(argv[3]) : 1000;
   const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
   const std::vector<int> threads = bench::thread_counts(argc > 5 ? argv[5] : "1,2");
   const double consolidated_s = argc > 6 ? std::atof(argv[6]) : 0.0;
-  if (steps < 1 || repeats < 1 || warmup < 0 || !(consolidated_s >= 0.0)) {
+  const double skin = argc > 7 ? std::atof(argv[7]) : 0.0;
+  if (steps < 1 || repeats < 1 || warmup < 0 || !(consolidated_s >= 0.0) || !(skin >= 0.0)) {
     std::fprintf(stderr, "press_throughput: timed_steps and repeats must be >= 1, warmup_steps and consolidated_s >= 0\n");
     return 2;
   }
@@ -111,8 +115,10 @@ int main(int argc, char** argv) {
 
   if (consolidated_s > 0.0) {
     const RunState consolidated = bench::consolidated_state(scene, consolidated_s, executable_folder() + "/states");
+    if (skin > 0.0) scene.config.skin = skin;
     time_state(scene, "consolidated", consolidated, steps, repeats, threads);
   }
+  if (skin > 0.0) scene.config.skin = skin;
   PressRig warm(scene, true);
   warm.sim.initialise();
   warm.measurements.start(warm.sim);
