@@ -1,5 +1,6 @@
 /// Whole-scene throughput of a press scene:
-///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s] [skin]
+///   press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s]
+///                    [--skin M] [--viscous RATIO]
 /// Times `timed_steps` (default 1000) `repeats` times (default 5) for each thread count of `threads`
 /// (comma-separated single digits, default 1,2) from the same state each time. The states: with
 /// consolidated_s > 0, first the consolidated one (the scene run for consolidated_s seconds under its
@@ -7,8 +8,9 @@
 /// (the worm turned for `warmup_steps`, default 2000, after the fill). One JSON line per run (its
 /// "state" names which), then per state and thread count the median/min/max particle-steps per second
 /// and the cost per particle-step split into phases (ns), measurements included when the scene asks.
-/// skin (m, default the scene's): times the same states with another Verlet skin (the states are
-/// those of the scene's own skin), for the cost against skin (docs/performance.md).
+/// --skin M times the same states with another Verlet skin (m), --viscous RATIO with viscous damping
+/// of that critical ratio instead of the scene's damping (the states stay those of the scene as
+/// written), for the cost against skin and of each damping model (docs/performance.md).
 #include <omp.h>
 #include <unistd.h>
 
@@ -35,6 +37,10 @@ std::string executable_folder() {
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) return ".";
   return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
+}
+
+const char* damping_name(const SimulationConfig& c) {
+  return c.damping == DampingModel::local ? "local" : c.damping == DampingModel::viscous ? "viscous" : "none";
 }
 
 /// Times the scene from `start` for each thread count and prints the runs and their summary.
@@ -68,11 +74,12 @@ void time_state(const Scene& scene, const char* label, const RunState& start, in
       split.pair_contacts += t.pair_contacts / repeats;
       split.integration += t.integration / repeats;
       split.measurements += t.measurements / repeats;
-      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"skin\":%g,\"threads\":%d,\"atoms\":%zu,"
+      std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"skin\":%g,\"damping\":\"%s\","
+                  "\"threads\":%d,\"atoms\":%zu,"
                   "\"steps\":%d,\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,"
                   "\"pairs_per_ball\":%.2f,\"rebuilds\":%zu}\n",
                   scene.name.c_str(), label, static_cast<unsigned long long>(start.simulation.step), rig.sim.config().skin,
-                  threads, n, steps,
+                  damping_name(scene.config), threads, n, steps,
                   seconds, rate, static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
                   static_cast<double>(rig.sim.neighbours().pair_count()) / static_cast<double>(n),
                   rig.sim.neighbours().rebuild_count());
@@ -89,23 +96,49 @@ void time_state(const Scene& scene, const char* label, const RunState& start, in
   }
 }
 
+/// The scene with the Verlet skin (when > 0) and viscous damping of that ratio (when > 0) instead of its own.
+Scene changed(Scene scene, double skin, double viscous) {
+  if (skin > 0.0) scene.config.skin = skin;
+  if (viscous > 0.0) {
+    scene.config.damping = DampingModel::viscous;
+    scene.config.particle_contact.viscous_ratio = scene.config.wall_contact.viscous_ratio = viscous;
+  }
+  return scene;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] [consolidated_s] [skin]\n");
+  // Positional arguments first, then the options.
+  std::vector<std::string> positional;
+  double skin = 0.0, viscous = 0.0;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if ((arg == "--skin" || arg == "--viscous") && a + 1 < argc) {
+      (arg == "--skin" ? skin : viscous) = std::atof(argv[++a]);
+    } else if (arg.rfind("--", 0) == 0) {
+      positional.clear();
+      break;
+    } else {
+      positional.push_back(arg);
+    }
+  }
+  if (positional.empty() || positional.size() > 6) {
+    std::fprintf(stderr, "usage: press_throughput SCENE.yaml [warmup_steps] [timed_steps] [repeats] [threads] "
+                         "[consolidated_s] [--skin M] [--viscous RATIO]\n");
     return 2;
   }
-  Scene scene = read_scene(argv[1]);
-  const int warmup = argc > 2 ? std::atoi(argv[2]) : 2000;
-  const int steps = argc > 3 ? std::atoi(argv[3]) : 1000;
-  const int repeats = argc > 4 ? std::atoi(argv[4]) : 5;
-  const std::vector<int> threads = bench::thread_counts(argc > 5 ? argv[5] : "1,2");
-  const double consolidated_s = argc > 6 ? std::atof(argv[6]) : 0.0;
-  const double skin = argc > 7 ? std::atof(argv[7]) : 0.0;
-  if (steps < 1 || repeats < 1 || warmup < 0 || !(consolidated_s >= 0.0) || !(skin >= 0.0)) {
-    std::fprintf(stderr, "press_throughput: timed_steps and repeats must be >= 1, warmup_steps and consolidated_s >= 0\n");
+  auto arg = [&](std::size_t k) { return k < positional.size() ? positional[k].c_str() : nullptr; };
+  Scene scene = read_scene(positional[0]);
+  const int warmup = arg(1) ? std::atoi(arg(1)) : 2000;
+  const int steps = arg(2) ? std::atoi(arg(2)) : 1000;
+  const int repeats = arg(3) ? std::atoi(arg(3)) : 5;
+  const std::vector<int> threads = bench::thread_counts(arg(4) ? arg(4) : "1,2");
+  const double consolidated_s = arg(5) ? std::atof(arg(5)) : 0.0;
+  if (steps < 1 || repeats < 1 || warmup < 0 || !(consolidated_s >= 0.0) || !(skin >= 0.0) ||
+      !(viscous >= 0.0 && viscous < 1.0)) {
+    std::fprintf(stderr, "press_throughput: timed_steps and repeats must be >= 1, warmup_steps, consolidated_s and "
+                         "--skin >= 0, --viscous in [0, 1)\n");
     return 2;
   }
   std::printf("scene %s: %zu balls, dt %.3g s, %d timed steps; states: %s%d warm-up steps after the fill\n",
@@ -115,10 +148,9 @@ int main(int argc, char** argv) {
 
   if (consolidated_s > 0.0) {
     const RunState consolidated = bench::consolidated_state(scene, consolidated_s, executable_folder() + "/states");
-    if (skin > 0.0) scene.config.skin = skin;
-    time_state(scene, "consolidated", consolidated, steps, repeats, threads);
+    time_state(changed(scene, skin, viscous), "consolidated", consolidated, steps, repeats, threads);
   }
-  if (skin > 0.0) scene.config.skin = skin;
+  scene = changed(scene, skin, viscous);
   PressRig warm(scene, true);
   warm.sim.initialise();
   warm.measurements.start(warm.sim);
