@@ -68,7 +68,7 @@ void print_derived(const pressdem::Scene& s) {
   std::printf("  one contact limit  %.6g s (dt_crit is this / sqrt(partners per ball))\n", s.dt_single_contact);
   std::printf("  dt                 %.6g s (%.3g dt_crit)\n", s.config.dt, s.config.dt / s.dt_critical);
   std::printf("  steps per contact  %.1f (ball-ball contact time %.4g s)\n", contact_time / s.config.dt, contact_time);
-  std::printf("  skin               %.6g m%s\n", skin, s.config.skin > 0.0 ? "" : " (chosen: a tenth of the smallest diameter)");
+  std::printf("  skin               %.6g m%s\n", skin, s.config.skin > 0.0 ? "" : " (chosen: a fifth of the smallest diameter)");
   std::printf("  list entries       %.3g per ball when packed (solid fraction %.2f, mean radius %.4g m)\n",
               pressdem::expected_list_entries_per_ball(mean_radius, skin, pressdem::kPackedSolidFraction),
               pressdem::kPackedSolidFraction, mean_radius);

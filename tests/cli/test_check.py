@@ -7,7 +7,7 @@ and estimated memory are there and consistent: the particle count and total mass
 scene's first snapshot of a real run (tiny_press: results.h5 /snapshots/000000 radius, density 500), dt is
 time.dt_fraction x dt_crit, steps per contact is pi sqrt(m/2 / kn) / dt for the lightest ball, steps to run
 is time.steps or round(duration / dt), memory is particles x bytes per ball, the skin is neighbours.skin or
-(left at 0) 0.2 of the ball radius, the list entries per ball when packed are (0.64 ((2 r + skin) / r)^3 - 1) / 2
+(left at 0) 0.4 of the ball radius, the list entries per ball when packed are (0.64 ((2 r + skin) / r)^3 - 1) / 2
 (physics/skin_rule.hpp); nothing is created in the
 working folder (the scenes' output.directory is relative) nor in the scenes' own results folders.
 `check --case K` of a sweep scene prints case K's scene name.
@@ -78,9 +78,9 @@ def body(t):
         t.check(close(d["steps"][1], d["steps"][0] * d["dt"][0], 1e-4), f"{name}: simulated time = steps x dt")
         t.check(close(d["memory"][0], n * d["memory"][1] / 2 ** 20, 0.06), f"{name}: memory = particles x bytes per ball")
         skin_given = re.search(r"^\s+skin:\s*(\S+)", text, re.M)
-        skin = float(skin_given.group(1)) if skin_given else 0.2 * radius
+        skin = float(skin_given.group(1)) if skin_given else 0.4 * radius
         t.check(close(d["skin"][0], skin, 1e-5), f"{name}: skin {d['skin'][0]} m = {skin} m "
-                                                 f"({'neighbours.skin' if skin_given else '0.2 r, chosen'})")
+                                                 f"({'neighbours.skin' if skin_given else '0.4 r, chosen'})")
         entries = 0.5 * (0.64 * ((2 * radius + skin) / radius) ** 3 - 1)
         t.check(close(d["entries"][0], entries, 2e-3) and d["entries"][1] == 0.64 and close(d["entries"][2], radius, 1e-5),
                 f"{name}: list entries per ball {d['entries'][0]} = (0.64 ((2 r + skin) / r)^3 - 1) / 2 = {entries:.3g}")
