@@ -5,10 +5,12 @@
 /// Velocities: id vx vy vz wx wy wz), SI units, the box of bench/peers/liggghts_press.in.
 /// OUT_FOLDER/state.vars: lines "NAME VALUE" for the input's variables: worm_deg (the worm's and
 /// shaft's angle about +z, degrees), cover_dz (the servo cover's displacement along z from its scene
-/// position, m), balls, step and time (s). Contact histories are not carried over (LIGGGHTS builds
+/// position, m), diameter (the largest ball's, m: the input's damping uses it), dt (s), skin (m, the one
+/// the engine uses for the scene), name (the scene's), balls, step and time (s). Contact histories are not carried over (LIGGGHTS builds
 /// its own), so the peer's first steps re-form the shear springs.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +21,7 @@
 #include <string>
 
 #include "bench/consolidated_state.hpp"
+#include "physics/skin_rule.hpp"
 
 using namespace pressdem;
 
@@ -83,6 +86,10 @@ int main(int argc, char** argv) {
   vars << std::setprecision(17);
   vars << "worm_deg " << (worm >= 0 ? s.wall_motion[worm].angle * 180.0 / std::numbers::pi : 0.0) << '\n'
        << "cover_dz " << (cover >= 0 ? s.wall_motion[cover].offset.z() : 0.0) << '\n'
+       << "diameter " << 2.0 * *std::max_element(p.radius.begin(), p.radius.end()) << '\n'
+       << "dt " << scene.config.dt << "\nskin "
+       << chosen_skin(scene.config.skin, *std::min_element(p.radius.begin(), p.radius.end())) << "\nname "
+       << scene.name << '\n'
        << "balls " << p.size() << "\nstep " << s.step << "\ntime " << s.time << '\n';
   if (!vars.flush()) {
     std::fprintf(stderr, "export_liggghts_state: cannot write %s/state.vars\n", out.c_str());

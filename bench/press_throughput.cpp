@@ -39,6 +39,13 @@ std::string executable_folder() {
   return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
 }
 
+/// List entries whose pair touched in the last step.
+double touching_entries(const Simulation& sim) {
+  double count = 0.0;
+  for (std::uint8_t t : sim.neighbours().touching) count += t != 0;
+  return count;
+}
+
 const char* damping_name(const SimulationConfig& c) {
   return c.damping == DampingModel::local ? "local" : c.damping == DampingModel::viscous ? "viscous" : "none";
 }
@@ -77,12 +84,12 @@ void time_state(const Scene& scene, const char* label, const RunState& start, in
       std::printf("{\"code\":\"pressdem\",\"case\":\"%s\",\"state\":\"%s\",\"step\":%llu,\"skin\":%g,\"damping\":\"%s\","
                   "\"threads\":%d,\"atoms\":%zu,"
                   "\"steps\":%d,\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"held_bytes_per_ball\":%.0f,"
-                  "\"pairs_per_ball\":%.2f,\"rebuilds\":%zu}\n",
+                  "\"pairs_per_ball\":%.2f,\"touching_per_ball\":%.2f,\"rebuilds\":%zu}\n",
                   scene.name.c_str(), label, static_cast<unsigned long long>(start.simulation.step), rig.sim.config().skin,
                   damping_name(scene.config), threads, n, steps,
                   seconds, rate, static_cast<double>(rig.sim.memory_bytes()) / static_cast<double>(n),
                   static_cast<double>(rig.sim.neighbours().pair_count()) / static_cast<double>(n),
-                  rig.sim.neighbours().rebuild_count());
+                  touching_entries(rig.sim) / static_cast<double>(n), rig.sim.neighbours().rebuild_count());
       std::fflush(stdout);
     }
     std::sort(rates.begin(), rates.end());

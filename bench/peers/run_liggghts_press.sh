@@ -15,7 +15,8 @@
 #   STATE_S=S          instead of the fill: start from pressdem's state of SCENE after S seconds under
 #                      the servo (the consolidated state that build/bench/press_throughput times with
 #                      its 6th argument S), exported by BUILD/bench/export_liggghts_state;
-#                      SCENE=configs/press_2mm.yaml, BUILD=build (NBALLS, GROW, SETTLE, WARMUP unused)
+#                      SCENE=configs/press_2mm.yaml, BUILD=build (NBALLS, GROW, SETTLE, WARMUP unused;
+#                      the ball diameter and the case name are the scene's, DT and SKIN default to its)
 #
 # Prints one JSON line per run
 #   {"code":"liggghts","case":"press_2mm","ranks":N,"atoms":A,"steps":S,"seconds":T,
@@ -68,9 +69,14 @@ if [[ -n "$state_s" ]]; then
   exporter="$build/bench/export_liggghts_state"
   [[ -x "$exporter" ]] || die "no $exporter (build it: cmake --build $build --target export_liggghts_state)"
   "$exporter" "$scene" "$state_s" "$work/state" >&2 || die "export_liggghts_state failed"
-  worm_deg="$(sed -n 's/^worm_deg //p' "$work/state/state.vars")"
-  cover_dz="$(sed -n 's/^cover_dz //p' "$work/state/state.vars")"
-  echo "# from state: $scene after $state_s s (worm $worm_deg deg, cover dz $cover_dz m)" >&2
+  state_var() { sed -n "s/^$1 //p" "$work/state/state.vars"; }
+  worm_deg="$(state_var worm_deg)"
+  cover_dz="$(state_var cover_dz)"
+  diameter="$(state_var diameter)"
+  case_name="$(state_var name)"
+  dt="${DT:-$(state_var dt)}"
+  skin="${SKIN:-$(state_var skin)}"
+  echo "# from state: $scene after $state_s s (worm $worm_deg deg, cover dz $cover_dz m, d $diameter m, dt $dt s, skin $skin m)" >&2
 fi
 echo "# meshes: $work/meshes ($(sed -n 's/.*"triangles": \({[^}]*}\).*/\1/p' "$work/meshes/make_press_stl.log"))" >&2
 
@@ -82,7 +88,7 @@ for n in $ranks; do
     echo "# np $n run $i ... (output: $out)" >&2
     if [[ -n "$state_s" ]]; then
       args=(-in "$here/liggghts_press_from_state.in" -var data "$work/state/state.data"
-            -var worm_deg "$worm_deg" -var cover_dz "$cover_dz")
+            -var worm_deg "$worm_deg" -var cover_dz "$cover_dz" -var d "$diameter")
     else
       args=(-in "$here/liggghts_press.in" -var nballs "$nballs" -var grow "$grow" -var settle "$settle"
             -var warmup "$warmup")
@@ -96,7 +102,7 @@ for n in $ranks; do
     fi
     grep -aq '^PRESS: done' "$out" || die "run did not finish (np $n run $i), see $out"
     # Loop time of T on P procs for S steps with A atoms, one per phase
-    awk -v n="$n" -v want="$n" -v state="${state_s:+consolidated}" '
+    awk -v n="$n" -v want="$n" -v state="${state_s:+consolidated}" -v case_name="${case_name:-press_2mm}" '
       /^PRESS: phase / { ph = $3 }
       /^PRESS: inserted / { ins = $3 }
       /^PRESS: before timed:/ { vz0 = $5; z0 = $7 }
@@ -105,8 +111,8 @@ for n in $ranks; do
       END {
         if (!("timed" in T)) { print "no timed Loop time line" > "/dev/stderr"; exit 1 }
         if (P["timed"] != want) { print "ran on " P["timed"] " procs, asked for " want > "/dev/stderr"; exit 1 }
-        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"state\":\"%s\",\"ranks\":%d,\"atoms\":%d,\"steps\":%d,\"seconds\":%.6g,\"particle_steps_per_s\":%.6g",
-               state == "" ? "early" : state, n, A["timed"], S["timed"], T["timed"], A["timed"] * S["timed"] / T["timed"]
+        printf "{\"code\":\"liggghts\",\"case\":\"%s\",\"state\":\"%s\",\"ranks\":%d,\"atoms\":%d,\"steps\":%d,\"seconds\":%.6g,\"particle_steps_per_s\":%.6g",
+               case_name, state == "" ? "early" : state, n, A["timed"], S["timed"], T["timed"], A["timed"] * S["timed"] / T["timed"]
         if (state != "") { printf "}\n"; exit 0 }
         printf ","
         printf "\"inserted\":%d,\"insert_seconds\":%.6g,\"grow_steps\":%d,\"grow_seconds\":%.6g,\"settle_steps\":%d,\"settle_seconds\":%.6g,",
@@ -121,11 +127,11 @@ for n in $ranks; do
   grep "\"ranks\":$n," "$results" |
     sed 's/.*"atoms":\([0-9]*\),"steps":\([0-9]*\),"seconds":\([^,]*\),.*/\1 \2 \3/' |
     sort -g -k3 |
-    awk -v n="$n" '{ a = $1; s = $2; t[NR] = $3 }
+    awk -v n="$n" -v case_name="${case_name:-press_2mm}" '{ a = $1; s = $2; t[NR] = $3 }
       END {
         if (NR == 0) exit 1
         med = (NR % 2) ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2
-        printf "{\"code\":\"liggghts\",\"case\":\"press_2mm\",\"ranks\":%d,\"summary\":true,\"runs\":%d,\"atoms\":%d,\"steps\":%d,", n, NR, a, s
+        printf "{\"code\":\"liggghts\",\"case\":\"%s\",\"ranks\":%d,\"summary\":true,\"runs\":%d,\"atoms\":%d,\"steps\":%d,", case_name, n, NR, a, s
         printf "\"seconds_median\":%.6g,\"seconds_min\":%.6g,\"seconds_max\":%.6g,", med, t[1], t[NR]
         printf "\"particle_steps_per_s_median\":%.6g,\"particle_steps_per_s_min\":%.6g,\"particle_steps_per_s_max\":%.6g}\n",
                a * s / med, a * s / t[NR], a * s / t[1] }'
