@@ -13,7 +13,11 @@ struct AxialBins {
   double width = 0.025; ///< nominal bin width (m); the last bin may be shorter
 
   int count() const noexcept { return std::max(1, static_cast<int>(std::ceil((z_max - z_min) / width - 1e-9))); }
-  int bin_of(double z) const noexcept { return std::clamp(static_cast<int>(std::floor((z - z_min) / width)), 0, count() - 1); }
+  int bin_of(double z) const noexcept { return bin_of(z, count()); }
+  /// The same, given count() (for loops that know it).
+  int bin_of(double z, int count) const noexcept {
+    return std::clamp(static_cast<int>(std::floor((z - z_min) / width)), 0, count - 1);
+  }
   /// Bin edges (m), count() + 1 values.
   std::vector<double> edges() const {
     std::vector<double> e;

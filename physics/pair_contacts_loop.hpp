@@ -293,10 +293,10 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
         dashpot_force[i] += dfk;
         dashpot_torque[i] += Vec3(batch.dtix[k], batch.dtiy[k], batch.dtiz[k]);
       }
-      if constexpr (Observed)
-        observer->on_pair(lane, {i, j, x[i] - batch.arm_i[k] * Vec3(batch.nx[k], batch.ny[k], batch.nz[k]),
-                                                batch.normal_force[k], batch.slip[k]});
     }
+    if constexpr (Observed)
+      observer->on_pairs(lane, {lanes, batch.row.data(), batch.partner.data(), x, batch.arm_i.data(), batch.nx.data(),
+                                batch.ny.data(), batch.nz.data(), batch.normal_force.data(), batch.slip.data()});
   }
 }
 

@@ -29,6 +29,16 @@ void PressMeasurements::on_pair(int lane, const PairContactEvent& e) {
   buf[bins_ + settings_.bins.bin_of(e.point.z())] += e.slip_energy;
 }
 
+void PressMeasurements::on_pairs(int lane, const PairContactBatch& b) {
+  if (!settings_.heat) return;
+  double* heat = lane_buffers_.data() + stride_ * lane + bins_;
+  for (int k = 0; k < b.count; ++k) {
+    if (b.slip_energy[k] == 0.0) continue;
+    const double z = b.position[b.i[k]].z() - b.arm_i[k] * b.nz[k];  // the z of event(k).point
+    heat[settings_.bins.bin_of(z, bins_)] += b.slip_energy[k];
+  }
+}
+
 void PressMeasurements::on_wall(int lane, const WallContactEvent& e) {
   double* buf = lane_buffers_.data() + stride_ * lane;
   const int bin = settings_.bins.bin_of(e.point.z());

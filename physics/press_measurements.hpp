@@ -61,6 +61,7 @@ class PressMeasurements : public ContactObserver {
 
   void begin_step(int lanes) override;
   void on_pair(int lane, const PairContactEvent& e) override;
+  void on_pairs(int lane, const PairContactBatch& batch) override;
   void on_wall(int lane, const WallContactEvent& e) override;
   void end_step(double dt) override;
 

@@ -118,6 +118,10 @@ class Tee : public ContactObserver {
     a_.on_pair(lane, e);
     b_.on_pair(lane, e);
   }
+  void on_pairs(int lane, const PairContactBatch& batch) override {
+    a_.on_pairs(lane, batch);  // PressMeasurements takes the batch whole, ContactTally pair by pair
+    b_.on_pairs(lane, batch);
+  }
   void on_wall(int lane, const WallContactEvent& e) override {
     a_.on_wall(lane, e);
     b_.on_wall(lane, e);
@@ -231,4 +235,36 @@ TEST_CASE("press measurements: pressure and heat sums equal the contact sums of 
   CHECK(windows == static_cast<int>(scene.steps / ms.window_steps));
   // Not vacuous: the worm's last two turns are loaded in most windows.
   CHECK(windows_with_sector_contacts >= windows / 2);
+}
+
+TEST_CASE("press measurements: a batch of pairs books the heat of its events, bin by bin", "[physics][measure]") {
+  // Balls at z = 0.010, 0.030, 0.049 and 0.090 m in bins of 0.025 m over [0, 0.1]; the contact
+  // points lie arm_i below ball i along n = -z (0.002 m): in bins 0, 1, 1 and 3.
+  ParticleStore p;
+  for (double z : {0.010, 0.030, 0.049, 0.090}) p.add(Vec3(0.0, 0.0, z), Vec3::Zero(), 0.001, 500.0);
+  SimulationConfig config;
+  config.dt = 1e-5;
+  const Simulation sim(config, p, {});
+  MeasurementSettings ms;
+  ms.heat = true;
+  ms.bins = AxialBins{0.0, 0.1, 0.025};
+  PressMeasurements whole(ms), one_by_one(ms);
+  const std::uint32_t i[] = {0, 1, 2, 3, 2}, j[] = {1, 2, 3, 0, 0};
+  const double arm[] = {0.002, 0.002, 0.002, 0.002, 0.002}, nx[] = {0, 0, 0, 0, 0}, ny[] = {0, 0, 0, 0, 0};
+  const double nz[] = {1, 1, 1, 1, 1}, normal[] = {1, 2, 3, 4, 5}, slip[] = {1e-3, 2e-3, 0.0, 4e-3, 8e-3};
+  const PairContactBatch batch{5, i, j, sim.particles().position.data(), arm, nx, ny, nz, normal, slip};
+  for (PressMeasurements* m : {&whole, &one_by_one}) {
+    m->start(sim);
+    m->begin_step(2);
+  }
+  whole.on_pairs(1, batch);
+  for (int k = 0; k < batch.count; ++k) one_by_one.on_pair(1, batch.event(k));
+  whole.end_step(config.dt);
+  one_by_one.end_step(config.dt);
+  const std::vector<double> expected = {1e-3, 2e-3 + 8e-3, 0.0, 4e-3};
+  REQUIRE(whole.accumulator().heat.size() == expected.size());
+  for (std::size_t b = 0; b < expected.size(); ++b) {
+    CHECK(whole.accumulator().heat[b] == Approx(expected[b]).margin(1e-18));
+    CHECK(whole.accumulator().heat[b] == one_by_one.accumulator().heat[b]);
+  }
 }
