@@ -20,5 +20,7 @@ add_library(pressdem_physics STATIC
   wall_contacts.cpp
   work_split.cpp
 )
-target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR} ${HWY_INCLUDE_DIR})
+# Static dispatch only: Highway compiles the kernels for the target -march names, and no other.
+target_compile_definitions(pressdem_physics PUBLIC HWY_COMPILE_ONLY_STATIC=1)
 target_link_libraries(pressdem_physics PUBLIC pressdem_geometry pressdem_core)

@@ -6,13 +6,8 @@
 #include <omp.h>
 
 #include "physics/engine_state.hpp"
-#include "physics/flat_components.hpp"
-#include "physics/four_lanes.hpp"
+#include "physics/flat_lanes.hpp"
 #include "physics/plain_balls.hpp"
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace pressdem {
 
@@ -26,109 +21,57 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
   const double* const reference = Built ? engine.neighbours.reference_position.front().data() : nullptr;
   double potential = 0, probe = 0, moved2 = 0, speed2 = 0;
   std::size_t first = begin;  // of the balls the plain loop below takes
-#if defined(__AVX512F__)
-  // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
+  // N balls at a time on their components as they lie (physics/flat_lanes.hpp): the same per-ball
   // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
   {
-    const flat::Triple gravity = flat::repeat(g);
-    __m512d height8 = _mm512_setzero_pd(), probe8 = _mm512_setzero_pd(), moved8 = _mm512_setzero_pd();
-    __m512d speed8 = _mm512_setzero_pd();
-    for (; first + 8 <= end; first += 8) {
+    const lanes::Doubles d;
+    const std::size_t n = hn::Lanes(d);
+    const lanes::Spreader spread;
+    const lanes::Flat gravity = lanes::repeat(g);
+    const lanes::DoubleVec zero = hn::Zero(d), dt_n = hn::Set(d, dt), half_dt_n = hn::Set(d, half_dt);
+    lanes::DoubleVec height_n = zero, probe_n = zero, moved_n = zero, speed_n = zero;
+    for (; first + n <= end; first += n) {
       const std::size_t i = first;
       const std::size_t c0 = 3 * i;
-      flat::Triple x = flat::load(position + c0);
+      lanes::Flat x = lanes::load_flat(position + c0);
       if constexpr (Move) {
-        const flat::Triple half_dt_inv_mass = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_mass + i)));
-        const flat::Triple half_dt_inv_inertia = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_inertia + i)));
-        const flat::Triple f = flat::load(force + c0), t = flat::load(torque + c0);
-        flat::Triple v = flat::load(velocity + c0), w = flat::load(omega + c0);
+        const lanes::Flat half_dt_inv_mass = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_mass + i)));
+        const lanes::Flat half_dt_inv_inertia = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_inertia + i)));
+        const lanes::Flat f = lanes::load_flat(force + c0), t = lanes::load_flat(torque + c0);
+        lanes::Flat v = lanes::load_flat(velocity + c0), w = lanes::load_flat(omega + c0);
         for (int p = 0; p < 3; ++p) {
-          v.part[p] = _mm512_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
-          w.part[p] = _mm512_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
-          x.part[p] = _mm512_fmadd_pd(_mm512_set1_pd(dt), v.part[p], x.part[p]);
+          v.part[p] = hn::MulAdd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
+          w.part[p] = hn::MulAdd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
+          x.part[p] = hn::MulAdd(dt_n, v.part[p], x.part[p]);
         }
-        flat::store(velocity + c0, v);
-        flat::store(omega + c0, w);
-        flat::store(position + c0, x);
-        const flat::Triple vc = flat::by_component(v);
-        const __m512d u2 = _mm512_fmadd_pd(vc.part[2], vc.part[2],
-                                           _mm512_fmadd_pd(vc.part[1], vc.part[1], _mm512_mul_pd(vc.part[0], vc.part[0])));
-        speed8 = _mm512_maskz_max_pd(0xff, u2, speed8);
+        lanes::store_flat(velocity + c0, v);
+        lanes::store_flat(omega + c0, w);
+        lanes::store_flat(position + c0, x);
+        lanes::DoubleVec vx, vy, vz;  // the stored velocities by component
+        hn::LoadInterleaved3(d, velocity + c0, vx, vy, vz);
+        speed_n = lanes::keep_larger(speed_n, lanes::fused_squared_norm(vx, vy, vz));
       }
-      const flat::Triple zero{{_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}};
-      flat::store(force + c0, zero);
-      flat::store(torque + c0, zero);
-      const flat::Triple m = flat::spread(_mm512_loadu_pd(mass + i));
+      const lanes::Flat none{{zero, zero, zero}};
+      lanes::store_flat(force + c0, none);
+      lanes::store_flat(torque + c0, none);
+      const lanes::Flat m = spread(hn::LoadU(d, mass + i));
       for (int p = 0; p < 3; ++p) {
-        height8 = _mm512_fmadd_pd(_mm512_mul_pd(m.part[p], gravity.part[p]), x.part[p], height8);
-        probe8 = _mm512_add_pd(probe8, x.part[p]);
+        height_n = hn::MulAdd(hn::Mul(m.part[p], gravity.part[p]), x.part[p], height_n);
+        probe_n = hn::Add(probe_n, x.part[p]);
       }
       if constexpr (Built) {
-        const flat::Triple ref = flat::load(reference + c0);
-        flat::Triple d;
-        for (int p = 0; p < 3; ++p) d.part[p] = _mm512_sub_pd(x.part[p], ref.part[p]);
-        const flat::Triple dc = flat::by_component(d);
-        const __m512d d2 = _mm512_fmadd_pd(dc.part[2], dc.part[2],
-                                           _mm512_fmadd_pd(dc.part[1], dc.part[1], _mm512_mul_pd(dc.part[0], dc.part[0])));
-        moved8 = _mm512_maskz_max_pd(0xff, d2, moved8);  // as std::max: a NaN d2 is passed over
+        lanes::DoubleVec px, py, pz, rx, ry, rz;
+        hn::LoadInterleaved3(d, position + c0, px, py, pz);
+        hn::LoadInterleaved3(d, reference + c0, rx, ry, rz);
+        const lanes::DoubleVec d2 = lanes::fused_squared_norm(hn::Sub(px, rx), hn::Sub(py, ry), hn::Sub(pz, rz));
+        moved_n = lanes::keep_larger(moved_n, d2);  // as std::max: a NaN d2 is passed over
       }
     }
-    potential = -flat::sum(height8);
-    probe = flat::sum(probe8);
-    moved2 = flat::largest(moved8);
-    speed2 = flat::largest(speed8);
+    potential = -lanes::sum_of_lanes(height_n);
+    probe = lanes::sum_of_lanes(probe_n);
+    moved2 = lanes::largest_of_lanes(moved_n);
+    speed2 = lanes::largest_of_lanes(speed_n);
   }
-#elif defined(__AVX2__) && !defined(__AVX512F__)
-  // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
-  {
-    const four::Flat gravity = four::repeat(g);
-    __m256d height4 = _mm256_setzero_pd(), probe4 = _mm256_setzero_pd(), moved4 = _mm256_setzero_pd();
-    __m256d speed4 = _mm256_setzero_pd();
-    for (; first + 4 <= end; first += 4) {
-      const std::size_t i = first;
-      const std::size_t c0 = 3 * i;
-      four::Flat x = four::load(position + c0);
-      if constexpr (Move) {
-        const four::Flat half_dt_inv_mass = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_mass + i)));
-        const four::Flat half_dt_inv_inertia = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_inertia + i)));
-        const four::Flat f = four::load(force + c0), t = four::load(torque + c0);
-        four::Flat v = four::load(velocity + c0), w = four::load(omega + c0);
-        for (int p = 0; p < 3; ++p) {
-          v.part[p] = _mm256_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
-          w.part[p] = _mm256_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
-          x.part[p] = _mm256_fmadd_pd(_mm256_set1_pd(dt), v.part[p], x.part[p]);
-        }
-        four::store(velocity + c0, v);
-        four::store(omega + c0, w);
-        four::store(position + c0, x);
-        const four::Xyz vc = four::by_component(v);
-        const __m256d u2 = _mm256_fmadd_pd(vc.z, vc.z, _mm256_fmadd_pd(vc.y, vc.y, _mm256_mul_pd(vc.x, vc.x)));
-        speed4 = _mm256_blendv_pd(speed4, u2, _mm256_cmp_pd(u2, speed4, _CMP_GT_OQ));
-      }
-      const four::Flat zero{{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()}};
-      four::store(force + c0, zero);
-      four::store(torque + c0, zero);
-      const four::Flat m = four::spread(_mm256_loadu_pd(mass + i));
-      for (int p = 0; p < 3; ++p) {
-        height4 = _mm256_fmadd_pd(_mm256_mul_pd(m.part[p], gravity.part[p]), x.part[p], height4);
-        probe4 = _mm256_add_pd(probe4, x.part[p]);
-      }
-      if constexpr (Built) {
-        const four::Flat ref = four::load(reference + c0);
-        four::Flat d;
-        for (int p = 0; p < 3; ++p) d.part[p] = _mm256_sub_pd(x.part[p], ref.part[p]);
-        const four::Xyz dc = four::by_component(d);
-        const __m256d d2 = _mm256_fmadd_pd(dc.z, dc.z, _mm256_fmadd_pd(dc.y, dc.y, _mm256_mul_pd(dc.x, dc.x)));
-        // As std::max(moved, d2): a NaN d2 is passed over (the comparison is false).
-        moved4 = _mm256_blendv_pd(moved4, d2, _mm256_cmp_pd(d2, moved4, _CMP_GT_OQ));
-      }
-    }
-    potential = -four::sum(height4);
-    probe = four::sum(probe4);
-    moved2 = four::largest(moved4);
-    speed2 = four::largest(speed4);
-  }
-#endif
 #pragma omp simd reduction(+ : potential, probe) reduction(max : moved2, speed2)
   for (std::size_t i = first; i < end; ++i) {
     double x[3], height = 0, sum = 0, d2 = 0, u2 = 0;

@@ -3,14 +3,9 @@
 #include <cmath>
 
 #include "physics/engine_state.hpp"
-#include "physics/flat_components.hpp"
-#include "physics/four_lanes.hpp"
+#include "physics/flat_lanes.hpp"
 #include "physics/pair_records.hpp"
 #include "physics/plain_balls.hpp"
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace pressdem {
 
@@ -30,147 +25,78 @@ void finish_balls(EngineState& engine, std::size_t begin, std::size_t end, Block
   const double* const dashpot_t = Model == Damping::viscous ? engine.dashpot_torque.front().data() : nullptr;
   double kinetic_t = 0, kinetic_r = 0, damp_back = 0, damp_forward = 0, gravity_correction = 0;
   std::size_t first = begin;  // of the balls the plain loop below takes
-#if defined(__AVX512F__) && defined(__AVX512VL__)  // the record comparison is a 256-bit mask compare
-  // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
+  // N balls at a time on their components as they lie (physics/flat_lanes.hpp): the same per-ball
   // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
   {
-    const flat::Triple gravity = flat::repeat(g);
-    const __m512d zero = _mm512_setzero_pd();
-    __m512d kt = zero, kr = zero, back = zero, forward = zero, correction = zero;
+    const lanes::Doubles d;
+    const lanes::Uint32s du;
+    const lanes::Int32s di;
+    const std::size_t n = hn::Lanes(d);
+    const lanes::Spreader spread;
+    const lanes::Flat gravity = lanes::repeat(g);
+    const lanes::DoubleVec zero = hn::Zero(d);
+    auto set = [d](double value) { return hn::Set(d, value); };
+    lanes::DoubleVec kt = zero, kr = zero, back = zero, forward = zero, correction = zero;
     // Local damping: -magnitude for rate > 0, +magnitude for rate < 0, 0 otherwise (also for a NaN rate).
-    auto opposing8 = [zero](__m512d magnitude, __m512d rate) {
-      const __m512d negative = _mm512_sub_pd(zero, magnitude);
-      return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(rate, zero, _CMP_GT_OQ),
-                                  _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(rate, zero, _CMP_LT_OQ), magnitude), negative);
+    auto opposing_n = [zero](lanes::DoubleVec magnitude, lanes::DoubleVec rate) {
+      return hn::IfThenElse(hn::Gt(rate, zero), hn::Sub(zero, magnitude), hn::IfThenElseZero(hn::Lt(rate, zero), magnitude));
     };
-    for (; first + 8 <= end; first += 8) {
+    for (; first + n <= end; first += n) {
       const std::size_t i = first;
       const std::size_t c0 = 3 * i;
-      const __m512d m8 = _mm512_loadu_pd(mass + i), im8 = _mm512_loadu_pd(inv_mass + i), ii8 = _mm512_loadu_pd(inv_inertia + i);
-      const __mmask8 alone = _mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(record + i)),
-                                                     _mm256_loadu_si256(reinterpret_cast<const __m256i*>(record + i + 1)));
-      const flat::Triple weight = flat::spread(_mm512_maskz_mov_pd(alone, m8));
-      const flat::Triple m = flat::spread(m8), im = flat::spread(im8), ii = flat::spread(ii8);
-      const flat::Triple half_inertia = flat::spread(_mm512_div_pd(_mm512_set1_pd(0.5), ii8));
-      flat::Triple f = flat::load(force + c0), tq = flat::load(torque + c0);
-      flat::Triple v = flat::load(velocity + c0), w = flat::load(omega + c0);
+      const lanes::DoubleVec m_n = hn::LoadU(d, mass + i), im_n = hn::LoadU(d, inv_mass + i), ii_n = hn::LoadU(d, inv_inertia + i);
+      // Per lane: the ball has no records (record[i] == record[i + 1]), as a mask of the doubles.
+      const auto same = hn::VecFromMask(du, hn::Eq(hn::LoadU(du, record + i), hn::LoadU(du, record + i + 1)));
+      const auto alone = hn::MaskFromVec(hn::BitCast(d, hn::PromoteTo(lanes::Int64s(), hn::BitCast(di, same))));
+      const lanes::DoubleVec weight_n = hn::IfThenElseZero(alone, m_n), half_inertia_n = hn::Div(set(0.5), ii_n);
+      // One third of the balls' components at a time (part p: components p N .. p N + N - 1 of
+      // the N balls), loaded and stored within the part, so that few values stay live across parts.
       for (int p = 0; p < 3; ++p) {
-        f.part[p] = _mm512_fmadd_pd(weight.part[p], gravity.part[p], f.part[p]);
+        const lanes::DoubleVec m = spread.part(m_n, p), im = spread.part(im_n, p), ii = spread.part(ii_n, p);
+        const std::size_t c = c0 + n * static_cast<std::size_t>(p);
+        lanes::DoubleVec f = hn::LoadU(d, force + c), tq = hn::LoadU(d, torque + c);
+        lanes::DoubleVec v = hn::LoadU(d, velocity + c), w = hn::LoadU(d, omega + c);
+        f = hn::MulAdd(spread.part(weight_n, p), gravity.part[p], f);
         if constexpr (Model != Damping::none) {
-          __m512d fd, md;
+          lanes::DoubleVec fd, md;
           if constexpr (Model == Damping::local) {
-            const __m512d a8 = _mm512_set1_pd(alpha);
-            fd = opposing8(_mm512_mul_pd(a8, _mm512_abs_pd(f.part[p])), v.part[p]);
-            md = opposing8(_mm512_mul_pd(a8, _mm512_abs_pd(tq.part[p])), w.part[p]);
-            f.part[p] = _mm512_add_pd(f.part[p], fd);
-            tq.part[p] = _mm512_add_pd(tq.part[p], md);
+            fd = opposing_n(hn::Mul(set(alpha), hn::Abs(f)), v);
+            md = opposing_n(hn::Mul(set(alpha), hn::Abs(tq)), w);
+            f = hn::Add(f, fd);
+            tq = hn::Add(tq, md);
           } else {
-            fd = _mm512_loadu_pd(dashpot_f + c0 + 8 * p);
-            md = _mm512_loadu_pd(dashpot_t + c0 + 8 * p);
+            fd = hn::LoadU(d, dashpot_f + c);
+            md = hn::LoadU(d, dashpot_t + c);
           }
-          back = _mm512_fmadd_pd(fd, v.part[p], _mm512_fmadd_pd(md, w.part[p], back));
-          const __m512d v_next = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(dt), im.part[p]), f.part[p], v.part[p]);
-          const __m512d w_next = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(dt), ii.part[p]), tq.part[p], w.part[p]);
-          forward = _mm512_fmadd_pd(fd, v_next, _mm512_fmadd_pd(md, w_next, forward));
+          back = hn::MulAdd(fd, v, hn::MulAdd(md, w, back));
+          const lanes::DoubleVec v_next = hn::MulAdd(hn::Mul(set(dt), im), f, v);
+          const lanes::DoubleVec w_next = hn::MulAdd(hn::Mul(set(dt), ii), tq, w);
+          forward = hn::MulAdd(fd, v_next, hn::MulAdd(md, w_next, forward));
         }
         if constexpr (Kick) {
-          v.part[p] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(half_dt), im.part[p]), f.part[p], v.part[p]);
-          w.part[p] = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(half_dt), ii.part[p]), tq.part[p], w.part[p]);
+          v = hn::MulAdd(hn::Mul(set(half_dt), im), f, v);
+          w = hn::MulAdd(hn::Mul(set(half_dt), ii), tq, w);
         }
-        const __m512d a = _mm512_mul_pd(im.part[p], f.part[p]), alpha_rot = _mm512_mul_pd(ii.part[p], tq.part[p]);
-        const __m512d q = _mm512_set1_pd(quarter_dt2);
-        kt = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), m.part[p]),
-                             _mm512_fnmadd_pd(_mm512_mul_pd(q, a), a, _mm512_mul_pd(v.part[p], v.part[p])), kt);
-        kr = _mm512_fmadd_pd(half_inertia.part[p],
-                             _mm512_fnmadd_pd(_mm512_mul_pd(q, alpha_rot), alpha_rot, _mm512_mul_pd(w.part[p], w.part[p])), kr);
-        correction = _mm512_fmadd_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), m.part[p]), _mm512_mul_pd(a, gravity.part[p]), correction);
+        const lanes::DoubleVec a = hn::Mul(im, f), alpha_rot = hn::Mul(ii, tq);
+        const lanes::DoubleVec q = set(quarter_dt2);
+        kt = hn::MulAdd(hn::Mul(set(0.5), m), hn::NegMulAdd(hn::Mul(q, a), a, hn::Mul(v, v)), kt);
+        kr = hn::MulAdd(spread.part(half_inertia_n, p), hn::NegMulAdd(hn::Mul(q, alpha_rot), alpha_rot, hn::Mul(w, w)), kr);
+        correction = hn::MulAdd(hn::Mul(set(2.0), m), hn::Mul(a, gravity.part[p]), correction);
+        hn::StoreU(f, d, force + c);
+        hn::StoreU(tq, d, torque + c);
+        if constexpr (Kick) {
+          hn::StoreU(v, d, velocity + c);
+          hn::StoreU(w, d, omega + c);
+        }
       }
-      correction = _mm512_fnmadd_pd(_mm512_set1_pd(g2), m8, correction);
-      flat::store(force + c0, f);
-      flat::store(torque + c0, tq);
-      if constexpr (Kick) {
-        flat::store(velocity + c0, v);
-        flat::store(omega + c0, w);
-      }
+      correction = hn::NegMulAdd(set(g2), m_n, correction);
     }
-    kinetic_t = flat::sum(kt);
-    kinetic_r = flat::sum(kr);
-    damp_back = flat::sum(back);
-    damp_forward = flat::sum(forward);
-    gravity_correction = flat::sum(correction);
+    kinetic_t = lanes::sum_of_lanes(kt);
+    kinetic_r = lanes::sum_of_lanes(kr);
+    damp_back = lanes::sum_of_lanes(back);
+    damp_forward = lanes::sum_of_lanes(forward);
+    gravity_correction = lanes::sum_of_lanes(correction);
   }
-#elif defined(__AVX2__) && !defined(__AVX512F__)
-  // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
-  {
-    const four::Flat gravity = four::repeat(g);
-    const __m256d zero = _mm256_setzero_pd();
-    __m256d kt = zero, kr = zero, back = zero, forward = zero, correction = zero;
-    auto opposing4 = [zero](__m256d magnitude, __m256d rate) {
-      const __m256d negative = _mm256_sub_pd(zero, magnitude);
-      return _mm256_blendv_pd(_mm256_and_pd(_mm256_cmp_pd(rate, zero, _CMP_LT_OQ), magnitude), negative,
-                              _mm256_cmp_pd(rate, zero, _CMP_GT_OQ));
-    };
-    auto set = [](double value) { return _mm256_set1_pd(value); };
-    for (; first + 4 <= end; first += 4) {
-      const std::size_t i = first;
-      const std::size_t c0 = 3 * i;
-      const __m256d m4 = _mm256_loadu_pd(mass + i), im4 = _mm256_loadu_pd(inv_mass + i), ii4 = _mm256_loadu_pd(inv_inertia + i);
-      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i));
-      const __m128i next = _mm_loadu_si128(reinterpret_cast<const __m128i*>(record + i + 1));
-      const __m256d alone = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpeq_epi32(here, next)));
-      const __m256d weight4 = _mm256_and_pd(alone, m4), half_inertia4 = _mm256_div_pd(set(0.5), ii4);
-      // One third of the balls' components at a time (part p: components 4 p .. 4 p + 3 of the
-      // four balls), loaded and stored within the part, so that few values stay live across parts.
-      for (int p = 0; p < 3; ++p) {
-        auto spread = [p](__m256d per_ball) { return four::spread(per_ball).part[p]; };
-        const __m256d m = spread(m4), im = spread(im4), ii = spread(ii4);
-        const std::size_t c = c0 + 4 * static_cast<std::size_t>(p);
-        __m256d f = _mm256_loadu_pd(force + c), tq = _mm256_loadu_pd(torque + c);
-        __m256d v = _mm256_loadu_pd(velocity + c), w = _mm256_loadu_pd(omega + c);
-        f = _mm256_fmadd_pd(spread(weight4), gravity.part[p], f);
-        if constexpr (Model != Damping::none) {
-          __m256d fd, md;
-          if constexpr (Model == Damping::local) {
-            const __m256d magnitude_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffff));
-            fd = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, f)), v);
-            md = opposing4(_mm256_mul_pd(set(alpha), _mm256_and_pd(magnitude_mask, tq)), w);
-            f = _mm256_add_pd(f, fd);
-            tq = _mm256_add_pd(tq, md);
-          } else {
-            fd = _mm256_loadu_pd(dashpot_f + c);
-            md = _mm256_loadu_pd(dashpot_t + c);
-          }
-          back = _mm256_fmadd_pd(fd, v, _mm256_fmadd_pd(md, w, back));
-          const __m256d v_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), im), f, v);
-          const __m256d w_next = _mm256_fmadd_pd(_mm256_mul_pd(set(dt), ii), tq, w);
-          forward = _mm256_fmadd_pd(fd, v_next, _mm256_fmadd_pd(md, w_next, forward));
-        }
-        if constexpr (Kick) {
-          v = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), im), f, v);
-          w = _mm256_fmadd_pd(_mm256_mul_pd(set(half_dt), ii), tq, w);
-        }
-        const __m256d a = _mm256_mul_pd(im, f), alpha_rot = _mm256_mul_pd(ii, tq);
-        const __m256d q = set(quarter_dt2);
-        kt = _mm256_fmadd_pd(_mm256_mul_pd(set(0.5), m), _mm256_fnmadd_pd(_mm256_mul_pd(q, a), a, _mm256_mul_pd(v, v)), kt);
-        kr = _mm256_fmadd_pd(spread(half_inertia4),
-                             _mm256_fnmadd_pd(_mm256_mul_pd(q, alpha_rot), alpha_rot, _mm256_mul_pd(w, w)), kr);
-        correction = _mm256_fmadd_pd(_mm256_mul_pd(set(2.0), m), _mm256_mul_pd(a, gravity.part[p]), correction);
-        _mm256_storeu_pd(force + c, f);
-        _mm256_storeu_pd(torque + c, tq);
-        if constexpr (Kick) {
-          _mm256_storeu_pd(velocity + c, v);
-          _mm256_storeu_pd(omega + c, w);
-        }
-      }
-      correction = _mm256_fnmadd_pd(set(g2), m4, correction);
-    }
-    kinetic_t = four::sum(kt);
-    kinetic_r = four::sum(kr);
-    damp_back = four::sum(back);
-    damp_forward = four::sum(forward);
-    gravity_correction = four::sum(correction);
-  }
-#endif
 #pragma omp simd reduction(+ : kinetic_t, kinetic_r, damp_back, damp_forward, gravity_correction)
   for (std::size_t i = first; i < end; ++i) {
     // A ball with records has its gravity already (finish_block); x + 0 * y = x.

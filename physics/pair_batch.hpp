@@ -9,73 +9,11 @@
 #include <cmath>
 #include <cstdint>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-
 #include "core/thread_scratch.hpp"
 #include "physics/contact_law.hpp"
-#include "physics/flat_components.hpp"
-#include "physics/four_lanes.hpp"
+#include "physics/gather_lanes.hpp"
 
 namespace pressdem {
-
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-/// base[index[k]] for the eight lanes k of mask, 0 in the others (which are not read). The zero
-/// source, rather than an undefined one, also keeps g++ 12 from warning.
-inline __m512d gather8(const double* base, __m256i index, __mmask8 mask = 0xff) noexcept {
-  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), mask, index, base, 8);
-}
-
-/// The x, y and z of eight balls (any indices `ball`, all valid) in a plain x, y, z array, one vector
-/// each: a masked load of each ball's three components and a transpose, the same values as three
-/// gathers at less than half their cost.
-inline flat::Triple xyz_of(const double* xyz, __m256i ball) noexcept {
-  alignas(32) std::uint32_t index[8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(index), ball);
-  auto two = [&](int k) {  // balls k and k + 1: x y z 0 x y z 0
-    return _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x7, xyz + 3 * std::size_t{index[k]}), 0xf0,
-                                       _mm256_maskz_loadu_pd(0x7, xyz + 3 * std::size_t{index[k + 1]}));
-  };
-  const __m512d b01 = two(0), b23 = two(2), b45 = two(4), b67 = two(6);
-  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), z = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
-  const __m512d xy03 = _mm512_permutex2var_pd(b01, xy, b23), xy47 = _mm512_permutex2var_pd(b45, xy, b67);
-  const __m512d z03 = _mm512_permutex2var_pd(b01, z, b23), z47 = _mm512_permutex2var_pd(b45, z, b67);
-  return {{_mm512_maskz_shuffle_f64x2(0xff, xy03, xy47, 0x44), _mm512_maskz_shuffle_f64x2(0xff, xy03, xy47, 0xee),
-           _mm512_maskz_shuffle_f64x2(0xff, z03, z47, 0x44)}};
-}
-
-/// Eight lanes whose balls lie among five consecutive balls from `first`: their values come from
-/// plain loads of those balls and a permute, the same values as by a gather at a fraction of its
-/// cost (a gather of eight doubles costs several times two loads and a permute). A neighbour list's
-/// row balls ascend, so a batch's rows mostly qualify.
-struct NearBalls {
-  std::size_t first;  ///< the lowest ball of the lanes
-  __m512i offset;     ///< per lane: its ball - first (0 .. 4), 64-bit
-  /// Whether the lanes' balls `ball` qualify (and if so sets `near`), given `balls` balls in all: the
-  /// lowest lane's ball first, all within four of it, the loads inside the arrays.
-  static bool of(__m256i ball, std::size_t balls, NearBalls& near) noexcept {
-    const std::uint32_t lowest = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm256_castsi256_si128(ball)));
-    if (std::size_t{lowest} + 8 > balls) return false;
-    const __m256i offset = _mm256_sub_epi32(ball, _mm256_set1_epi32(static_cast<int>(lowest)));
-    if (_mm256_cmple_epu32_mask(offset, _mm256_set1_epi32(4)) != 0xff) return false;
-    near = {lowest, _mm512_maskz_cvtepu32_epi64(0xff, offset)};
-    return true;
-  }
-  /// Component c of the lanes' balls in a plain x, y, z array.
-  __m512d component(const double* xyz, int c) const noexcept {
-    const double* window = xyz + 3 * first;  // 16 doubles: balls first .. first + 5
-    const __m512i index = _mm512_add_epi64(_mm512_add_epi64(offset, _mm512_add_epi64(offset, offset)), _mm512_set1_epi64(c));
-    return _mm512_permutex2var_pd(_mm512_loadu_pd(window), index, _mm512_loadu_pd(window + 8));
-  }
-  /// The x, y and z of the lanes' balls in a plain x, y, z array.
-  flat::Triple xyz(const double* xyz) const noexcept { return {{component(xyz, 0), component(xyz, 1), component(xyz, 2)}}; }
-  /// The lanes' balls' values in a per-ball array.
-  __m512d value(const double* per_ball) const noexcept {
-    return _mm512_maskz_permutexvar_pd(0xff, offset, _mm512_loadu_pd(per_ball + first));
-  }
-};
-#endif
 
 /// One per thread, side by side, each on pages of its own (core/thread_scratch.hpp).
 struct alignas(kThreadScratchAlignment) PairBatch {
@@ -121,15 +59,15 @@ struct alignas(kThreadScratchAlignment) PairBatch {
     const double* omega;           ///< rad/s
     const double* mass;            ///< kg
     const double* shear;           ///< per list entry (m)
-    bool small_indices;            ///< the particle count fits an int32 (the gathers' ball indices)
+    bool small_indices;            ///< the particle count fits an int32 (NearBalls's lane offsets)
     std::size_t balls;             ///< particle count (the lengths of the per-ball arrays)
   };
 
   /// Completes lanes 0 .. count - 1, whose entry, row, partner, dx .. dz, ri and rj the pair filter
   /// wrote: the velocities, spins, shear (and for Viscous the effective masses) of their balls and
-  /// entries. Without branches on the lanes: eight at a time where the target has AVX-512, four where
-  /// it has AVX2 only, when from.small_indices holds (g++ does not vectorise the plain loop), else one
-  /// at a time. All give the same lanes bit for bit.
+  /// entries. Without branches on the lanes: N at a time (the vector width) when from.small_indices
+  /// holds (g++ does not vectorise the plain loop), the rest one at a time. Both give the same lanes
+  /// bit for bit.
   template <bool Viscous>
   void complete(const Sources& from) noexcept {
     const double* __restrict const v = from.velocity;
@@ -137,67 +75,43 @@ struct alignas(kThreadScratchAlignment) PairBatch {
     const double* __restrict const m = from.mass;
     const double* __restrict const hist = from.shear;
     int k = 0;
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-    // Eight lanes at a time (from.small_indices: the gathers' ball indices fit an int32): the row balls
-    // from a window where they lie close together, the other balls' and the entries' x, y, z by
-    // xyz_of, eight consecutive entries' shear from plain loads.
-    if (from.small_indices)
-      for (; k + 8 <= count; k += 8) {
-        const __m256i ek = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(entry.data() + k));
-        const __m256i ik = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row.data() + k));
-        const __m256i jk = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner.data() + k));
+    // N lanes at a time (from.small_indices: NearBalls's offsets fit an int32; physics/gather_lanes.hpp):
+    // the row balls from a window where they lie close together, the other balls' and the entries'
+    // x, y, z by gathers, N consecutive entries' shear from plain loads.
+    if (from.small_indices) {
+      using namespace lanes;
+      const Doubles d;
+      const Uint32s du;
+      const int n = static_cast<int>(hn::Lanes(d));
+      for (; k + n <= count; k += n) {
+        const Uint32Vec ek = hn::LoadU(du, entry.data() + k), ik = hn::LoadU(du, row.data() + k);
+        const Uint32Vec jk = hn::LoadU(du, partner.data() + k);
         NearBalls near;
         const bool rows_near = NearBalls::of(ik, from.balls, near);
-        const flat::Triple vi = rows_near ? near.xyz(v) : xyz_of(v, ik), wi = rows_near ? near.xyz(w) : xyz_of(w, ik);
-        const flat::Triple vj = xyz_of(v, jk), wj = xyz_of(w, jk);
-        _mm512_storeu_pd(vx.data() + k, _mm512_sub_pd(vi.part[0], vj.part[0]));
-        _mm512_storeu_pd(vy.data() + k, _mm512_sub_pd(vi.part[1], vj.part[1]));
-        _mm512_storeu_pd(vz.data() + k, _mm512_sub_pd(vi.part[2], vj.part[2]));
-        _mm512_storeu_pd(wix.data() + k, wi.part[0]);
-        _mm512_storeu_pd(wiy.data() + k, wi.part[1]);
-        _mm512_storeu_pd(wiz.data() + k, wi.part[2]);
-        _mm512_storeu_pd(wjx.data() + k, wj.part[0]);
-        _mm512_storeu_pd(wjy.data() + k, wj.part[1]);
-        _mm512_storeu_pd(wjz.data() + k, wj.part[2]);
+        const Xyz vi = rows_near ? near.xyz(v) : xyz_of(v, ik), wi = rows_near ? near.xyz(w) : xyz_of(w, ik);
+        const Xyz vj = xyz_of(v, jk), wj = xyz_of(w, jk);
+        hn::StoreU(hn::Sub(vi.x, vj.x), d, vx.data() + k);
+        hn::StoreU(hn::Sub(vi.y, vj.y), d, vy.data() + k);
+        hn::StoreU(hn::Sub(vi.z, vj.z), d, vz.data() + k);
+        hn::StoreU(wi.x, d, wix.data() + k);
+        hn::StoreU(wi.y, d, wiy.data() + k);
+        hn::StoreU(wi.z, d, wiz.data() + k);
+        hn::StoreU(wj.x, d, wjx.data() + k);
+        hn::StoreU(wj.y, d, wjy.data() + k);
+        hn::StoreU(wj.z, d, wjz.data() + k);
         if constexpr (Viscous) {
-          const __m512d mi = rows_near ? near.value(m) : gather8(m, ik), mj = gather8(m, jk);
-          _mm512_storeu_pd(meff.data() + k, _mm512_div_pd(_mm512_mul_pd(mi, mj), _mm512_add_pd(mi, mj)));
+          const DoubleVec mi = rows_near ? near.value(m) : value_of(m, ik), mj = value_of(m, jk);
+          hn::StoreU(hn::Div(hn::Mul(mi, mj), hn::Add(mi, mj)), d, meff.data() + k);
         }
         const std::uint32_t e0 = entry[k];
-        const __m256i consecutive = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e0)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-        const flat::Triple s = _mm256_cmpeq_epi32_mask(ek, consecutive) == 0xff
-                                   ? flat::by_component(flat::load(hist + 3 * std::size_t{e0}))
-                                   : xyz_of(hist, ek);
-        _mm512_storeu_pd(sx.data() + k, s.part[0]);
-        _mm512_storeu_pd(sy.data() + k, s.part[1]);
-        _mm512_storeu_pd(sz.data() + k, s.part[2]);
+        Xyz s;
+        if (hn::AllTrue(du, hn::Eq(ek, hn::Iota(du, e0)))) hn::LoadInterleaved3(d, hist + 3 * std::size_t{e0}, s.x, s.y, s.z);
+        else s = xyz_of(hist, ek);
+        hn::StoreU(s.x, d, sx.data() + k);
+        hn::StoreU(s.y, d, sy.data() + k);
+        hn::StoreU(s.z, d, sz.data() + k);
       }
-#elif defined(__AVX2__) && !defined(__AVX512F__)
-    // Four lanes at a time (from.small_indices, as for the eight-lane path): the balls' and the
-    // entries' x, y, z by four_lanes.hpp's xyz_of.
-    if (from.small_indices)
-      for (; k + 4 <= count; k += 4) {
-        const std::uint32_t *ik = row.data() + k, *jk = partner.data() + k, *ek = entry.data() + k;
-        const four::Xyz vi = four::xyz_of(v, ik), vj = four::xyz_of(v, jk);
-        const four::Xyz wi = four::xyz_of(w, ik), wj = four::xyz_of(w, jk), s = four::xyz_of(hist, ek);
-        _mm256_storeu_pd(vx.data() + k, _mm256_sub_pd(vi.x, vj.x));
-        _mm256_storeu_pd(vy.data() + k, _mm256_sub_pd(vi.y, vj.y));
-        _mm256_storeu_pd(vz.data() + k, _mm256_sub_pd(vi.z, vj.z));
-        _mm256_storeu_pd(wix.data() + k, wi.x);
-        _mm256_storeu_pd(wiy.data() + k, wi.y);
-        _mm256_storeu_pd(wiz.data() + k, wi.z);
-        _mm256_storeu_pd(wjx.data() + k, wj.x);
-        _mm256_storeu_pd(wjy.data() + k, wj.y);
-        _mm256_storeu_pd(wjz.data() + k, wj.z);
-        if constexpr (Viscous) {
-          const __m256d mi = four::value_of(m, ik), mj = four::value_of(m, jk);
-          _mm256_storeu_pd(meff.data() + k, _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj)));
-        }
-        _mm256_storeu_pd(sx.data() + k, s.x);
-        _mm256_storeu_pd(sy.data() + k, s.y);
-        _mm256_storeu_pd(sz.data() + k, s.z);
-      }
-#endif
+    }
     for (; k < count; ++k) {
       const std::size_t e = entry[k], i = row[k], j = partner[k];
       vx[k] = v[3 * i] - v[3 * j];

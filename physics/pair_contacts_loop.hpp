@@ -12,13 +12,8 @@
 
 #include "physics/contact_law.hpp"
 #include "physics/engine_state.hpp"
-#include "physics/flat_components.hpp"
-#include "physics/four_lanes.hpp"
+#include "physics/gather_lanes.hpp"
 #include "physics/pair_batch.hpp"
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace pressdem {
 
@@ -54,12 +49,11 @@ inline PairArrays pair_arrays(EngineState& engine) noexcept {
 }
 
 /// The pair filter: appends the list entries from `first` on that touch to batch (entry, row,
-/// partner, dx .. dz, ri, rj), in list order, until the batch has no room for one more group of
-/// entries (eight with AVX-512, four with AVX2, one otherwise) or the entries end at `end`, and
-/// returns the first entry not looked at; clears the history and record of the entries that
-/// touched and are now apart. Eight entries at a time with AVX-512, four with AVX2 only, one at a
-/// time otherwise or unless small: the particle count fits an int32 (the AVX-512 gathers' ball
-/// indices; entry indices travel as 32-bit lanes, any uint32 value).
+/// partner, dx .. dz, ri, rj), in list order, until the batch is full or the entries end at `end`,
+/// and returns the first entry not looked at; clears the history and record of the entries that
+/// touched and are now apart. N entries at a time (the vector width) while the batch has room for
+/// N more, then one at a time; all one at a time unless small: the particle count fits an int32
+/// (NearBalls's lane offsets; entry indices travel as 32-bit lanes, any uint32 value).
 template <bool Viscous>
 std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small,
                             PairBatch& batch) {
@@ -78,117 +72,47 @@ std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint3
     }
   };
   std::uint32_t e = first;
-#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
-  // Eight entries at a time (the last group masked): the row balls from a window where they lie
-  // close together (NearBalls), the other balls' positions by xyz_of and radii by gathers, the
-  // squared distance rounded as the scalar loop below rounds it ((dx^2 + dy^2) + dz^2, the last term
-  // fused), a compress of the touching ones into the batch (eight lanes stored, the ones past the
-  // count overwritten later).
+  // N entries at a time (physics/gather_lanes.hpp; the last group, shorter, by the loop below): the
+  // row balls from a window where they lie close together (NearBalls), the other balls' positions
+  // and radii by gathers, the squared distance rounded as the loop below rounds it ((dx^2 + dy^2) +
+  // dz^2, the last term fused), a compress of the touching ones into the batch (N lanes stored,
+  // the ones past the count overwritten later).
   if (small) {
-    const double* const xs = x->data();  // the caller has entries, so balls
-    for (; e < end && batch.count <= PairBatch::kSize - 8; e += 8) {
-      const __mmask8 lanes = end - e >= 8 ? 0xff : static_cast<__mmask8>((1u << (end - e)) - 1u);
-      const __m256i ek = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(e)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-      const __m256i ik = _mm256_maskz_loadu_epi32(lanes, row + e), jk = _mm256_maskz_loadu_epi32(lanes, partner + e);
-      auto at = [lanes](const double* base, __m256i index) { return gather8(base, index, lanes); };
-      NearBalls near;
-      const bool rows_near = lanes == 0xff && NearBalls::of(ik, engine.particles.size(), near);
-      constexpr int kNearest = _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC;  // explicit rounding: never fused
-      const flat::Triple xi = rows_near ? near.xyz(xs) : xyz_of(xs, ik), xj = xyz_of(xs, jk);  // masked lanes: ball 0
-      const __m512d dx = _mm512_sub_pd(xi.part[0], xj.part[0]);
-      const __m512d dy = _mm512_sub_pd(xi.part[1], xj.part[1]);
-      const __m512d dz = _mm512_sub_pd(xi.part[2], xj.part[2]);
-      const __m512d dxy = _mm512_maskz_add_round_pd(0xff, _mm512_maskz_mul_round_pd(0xff, dx, dx, kNearest),
-                                                     _mm512_maskz_mul_round_pd(0xff, dy, dy, kNearest), kNearest);
-      const __m512d d2 = _mm512_fmadd_pd(dz, dz, dxy);
-      const __m512d ri = rows_near ? near.value(radius) : at(radius, ik), rj = at(radius, jk);
-      const __m512d reach = _mm512_add_pd(ri, rj);
-      const __mmask8 touches = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
-      const int k = batch.count;
-      auto keep32 = [touches, k](std::array<std::uint32_t, PairBatch::kSize>& lane, __m256i value) {
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(lane.data() + k), _mm256_maskz_compress_epi32(touches, value));
-      };
-      auto keep64 = [touches, k](PairBatch::Lanes& lane, __m512d value) {
-        _mm512_storeu_pd(lane.data() + k, _mm512_maskz_compress_pd(touches, value));
-      };
-      keep32(batch.entry, ek);
-      keep32(batch.row, ik);
-      keep32(batch.partner, jk);
-      keep64(batch.dx, dx);
-      keep64(batch.dy, dy);
-      keep64(batch.dz, dz);
-      keep64(batch.ri, ri);
-      keep64(batch.rj, rj);
-      batch.count += std::popcount(static_cast<unsigned>(touches));
-      const __m128i was = _mm_maskz_loadu_epi8(lanes, touching + e);
-      for (unsigned ended = _mm_cmpneq_epi8_mask(was, _mm_setzero_si128()) & ~touches & lanes; ended; ended &= ended - 1)
-        end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
-    }
-    return std::min(e, end);
-  }
-#elif defined(__AVX2__) && !defined(__AVX512F__)
-  // Four entries at a time (the last group's missing lanes read ball 0 and are masked off): the
-  // balls' positions by four_lanes.hpp's xyz_of, the squared distance rounded as the plain loop below
-  // rounds it ((dx^2 + dy^2) + dz^2, the last term fused), the touching ones compressed into the
-  // batch (four lanes stored, the ones past the count overwritten later). The partners' position
-  // and radius lines are requested 64 entries ahead (the 2 mm press's pair contacts, alternating
-  // runs with and without: ARCHITECTURE.md §10).
-  if (small) {
-    constexpr std::uint32_t kPrefetchAhead = 64;
+    using namespace lanes;
+    const Doubles d;
+    const Uint32s du;
+    const Uint8s d8;
+    const std::uint32_t n = static_cast<std::uint32_t>(hn::Lanes(d));
     const double* const xs = x->data();  // the caller has entries, so balls
     int count = batch.count;  // a local: the lane stores (std::uint32_t) may alias the member (int)
-    for (; e < end && count <= PairBatch::kSize - 4; e += 4) {
-      const std::uint32_t lanes = std::min<std::uint32_t>(4, end - e);
-      const __m128i lane_mask = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(lanes)), _mm_setr_epi32(0, 1, 2, 3));
-      const __m128i ek = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(e)), _mm_setr_epi32(0, 1, 2, 3));
-      auto indices = [&](const std::uint32_t* from) {  // masked lanes: ball 0
-        return _mm_maskload_epi32(reinterpret_cast<const int*>(from + e), lane_mask);
-      };
-      const __m128i i4 = indices(row), j4 = indices(partner);
-      if (e + kPrefetchAhead + 4 <= end)  // the partners' lines, ahead of their loads
-        for (std::uint32_t a = 0; a < 4; ++a) {
-          const std::uint32_t j = partner[e + kPrefetchAhead + a];
-          __builtin_prefetch(xs + 3 * std::size_t{j});
-          __builtin_prefetch(radius + j);
-        }
-      alignas(16) std::uint32_t ik[4], jk[4];  // whole-vector stores, so the lane loads below forward
-      _mm_store_si128(reinterpret_cast<__m128i*>(ik), i4);
-      _mm_store_si128(reinterpret_cast<__m128i*>(jk), j4);
-      const four::Xyz xi = four::xyz_of(xs, ik), xj = four::xyz_of(xs, jk);
-      const __m256d dx = _mm256_sub_pd(xi.x, xj.x), dy = _mm256_sub_pd(xi.y, xj.y), dz = _mm256_sub_pd(xi.z, xj.z);
-      const __m256d d2 = four::squared_norm(dx, dy, dz);
-      const __m256d ri = four::value_of(radius, ik), rj = four::value_of(radius, jk);
-      const __m256d reach = _mm256_add_pd(ri, rj);
-      const unsigned touches = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ))) &
-                               ((1u << lanes) - 1u);
+    for (; end - e >= n && count <= PairBatch::kSize - static_cast<int>(n); e += n) {
+      const Uint32Vec ek = hn::Iota(du, e), ik = hn::LoadU(du, row + e), jk = hn::LoadU(du, partner + e);
+      NearBalls near;
+      const bool rows_near = NearBalls::of(ik, engine.particles.size(), near);
+      const Xyz xi = rows_near ? near.xyz(xs) : xyz_of(xs, ik), xj = xyz_of(xs, jk);
+      const DoubleVec dx = hn::Sub(xi.x, xj.x), dy = hn::Sub(xi.y, xj.y), dz = hn::Sub(xi.z, xj.z);
+      const DoubleVec d2 = squared_distance(dx, dy, dz);
+      const DoubleVec ri = rows_near ? near.value(radius) : value_of(radius, ik), rj = value_of(radius, jk);
+      const DoubleVec reach = hn::Add(ri, rj);
+      const unsigned touches = mask_bits(d, hn::Lt(d2, hn::Mul(reach, reach)));
       if (touches != 0) {  // none touch: most groups of a loose packing (the 2 mm press) store nothing
         const int k = count;
-        four::compress_store(batch.entry.data() + k, touches, ek);
-        four::compress_store(batch.row.data() + k, touches, i4);
-        four::compress_store(batch.partner.data() + k, touches, j4);
-        four::compress_store(batch.dx.data() + k, touches, dx);
-        four::compress_store(batch.dy.data() + k, touches, dy);
-        four::compress_store(batch.dz.data() + k, touches, dz);
-        four::compress_store(batch.ri.data() + k, touches, ri);
-        four::compress_store(batch.rj.data() + k, touches, rj);
+        compress_to(du, batch.entry.data() + k, touches, ek);
+        compress_to(du, batch.row.data() + k, touches, ik);
+        compress_to(du, batch.partner.data() + k, touches, jk);
+        compress_to(d, batch.dx.data() + k, touches, dx);
+        compress_to(d, batch.dy.data() + k, touches, dy);
+        compress_to(d, batch.dz.data() + k, touches, dz);
+        compress_to(d, batch.ri.data() + k, touches, ri);
+        compress_to(d, batch.rj.data() + k, touches, rj);
         count += std::popcount(touches);
       }
-      unsigned was = 0;  // bit per lane: the entry touched in the previous step
-      if (lanes == 4) {
-        std::uint32_t bytes;
-        std::memcpy(&bytes, touching + e, sizeof bytes);
-        const __m128i apart = _mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(bytes)), _mm_setzero_si128());
-        was = ~static_cast<unsigned>(_mm_movemask_epi8(apart)) & 0xfu;
-      } else {
-        for (std::uint32_t lane = 0; lane < lanes; ++lane) was |= static_cast<unsigned>(touching[e + lane] != 0) << lane;
-      }
+      const unsigned was = mask_bits(d8, hn::Ne(hn::LoadU(d8, touching + e), hn::Zero(d8)));  // touched before
       for (unsigned ended = was & ~touches; ended; ended &= ended - 1)
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
     batch.count = count;
-    return std::min(e, end);
   }
-#endif
   // One entry at a time, each written to the next lane and counted only if it touches (no branch:
   // rows of a few entries and scattered apart pairs would mispredict one).
   for (; e < end && batch.count < PairBatch::kSize; ++e) {

@@ -109,37 +109,26 @@ pressdem_add_test(unit_wall_batch
   LABELS unit
   LIBS pressdem_physics)
 
-## The AVX2 four-lane helpers exist only where the target has AVX2 but not AVX-512.
-include(CheckCXXSourceCompiles)
-string(TOUPPER "${CMAKE_BUILD_TYPE}" pressdem_build_type)
-set(CMAKE_REQUIRED_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${pressdem_build_type}}")
-check_cxx_source_compiles("
-#if !defined(__AVX2__) || defined(__AVX512F__)
-#error not an AVX2-only target
-#endif
-int main() { return 0; }" PRESSDEM_AVX2_ONLY)
-unset(CMAKE_REQUIRED_FLAGS)
-if(PRESSDEM_AVX2_ONLY)
-  pressdem_add_test(unit_four_lanes
-    SOURCES test_four_lanes.cpp
-    LABELS unit
-    LIBS pressdem_physics)
-endif()
+pressdem_add_test(unit_simd_lanes
+  SOURCES test_simd_lanes.cpp
+  LABELS unit
+  LIBS pressdem_physics)
 
-## The instruction-set paths that -march=native leaves out on this machine: the units with SIMD
-## kernels (the pair and wall loops, instantiated in contact_model_registry.cpp, with the pair batch,
-## the wall batch, flat_components.hpp and four_lanes.hpp) checked by
-## the compiler, syntax and templates only, for an AVX-512 target and for an AVX2-only one, so that an
-## edit made on one machine kind cannot break the other's build unseen.
+## The instruction sets PRESSDEM_ARCH leaves out: the units with SIMD kernels (the pair and wall
+## loops, instantiated in contact_model_registry.cpp, with the pair batch, the wall batch and the
+## Highway lanes of flat_lanes.hpp and gather_lanes.hpp, and the integrator) checked by the compiler,
+## syntax and templates only, for an AVX-512 target, an AVX2 one and a plain x86-64 one (Highway's
+## two-lane fallback), so that an edit made on one machine kind cannot break another's build unseen.
 get_target_property(pressdem_eigen_dirs Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(APPEND pressdem_eigen_dirs ${HWY_INCLUDE_DIR})
 list(TRANSFORM pressdem_eigen_dirs PREPEND "-I")
 set(pressdem_simd_sources
   ${CMAKE_SOURCE_DIR}/physics/contact_model_registry.cpp
   ${CMAKE_SOURCE_DIR}/physics/integrator_drift.cpp
   ${CMAKE_SOURCE_DIR}/physics/integrator_finish.cpp)
-foreach(isa icelake-server haswell)
+foreach(isa icelake-server haswell x86-64)
   add_test(NAME unit_compiles_for_${isa}
-    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -I${CMAKE_SOURCE_DIR}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -DHWY_COMPILE_ONLY_STATIC=1 -I${CMAKE_SOURCE_DIR}
             ${pressdem_eigen_dirs} ${pressdem_simd_sources})
   set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
 endforeach()
@@ -148,7 +137,7 @@ endforeach()
 ## physics/: physics/simulation.hpp compiles on its own and includes none of their headers (-H lists
 ## every header it includes).
 add_test(NAME unit_simulation_header_private
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=native -I${CMAKE_SOURCE_DIR}
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=${PRESSDEM_ARCH} -DHWY_COMPILE_ONLY_STATIC=1 -I${CMAKE_SOURCE_DIR}
           ${pressdem_eigen_dirs} -x c++ ${CMAKE_SOURCE_DIR}/physics/simulation.hpp)
 set_tests_properties(unit_simulation_header_private PROPERTIES LABELS unit
-  FAIL_REGULAR_EXPRESSION "physics/(engine_state|pair_batch|wall_batch|four_lanes|flat_components|step_schedule)\\.hpp")
+  FAIL_REGULAR_EXPRESSION "physics/(engine_state|pair_batch|wall_batch|flat_lanes|gather_lanes|step_schedule)\\.hpp|hwy/highway\\.h")

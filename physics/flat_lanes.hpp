@@ -1,0 +1,112 @@
+#pragma once
+/// The per-ball loops' vectors (ARCHITECTURE.md §10), with Google Highway's static target (as wide
+/// as -march allows, N = Lanes(Doubles()) lanes of doubles): N balls' x, y, z components (3 N
+/// doubles, ball after ball) as three vectors as they lie in memory, so that component-wise
+/// arithmetic runs with no shuffles in and out. Part p, lane j holds component (p N + j) % 3 of ball
+/// (p N + j) / 3. Per-ball values enter it by a spread, constant vectors by a repeat.
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+namespace pressdem {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+namespace lanes {
+
+using Doubles = hn::ScalableTag<double>;
+using DoubleVec = hn::Vec<Doubles>;
+/// Per-lane 32-bit and 8-bit values beside the doubles (ball and entry indices, flags).
+using Uint32s = hn::Rebind<std::uint32_t, Doubles>;
+using Uint64s = hn::RebindToUnsigned<Doubles>;
+/// Lane indices of a table lookup on doubles.
+using DoubleIndices = decltype(hn::SetTableIndices(Doubles(), static_cast<const std::int64_t*>(nullptr)));
+
+/// The largest lane count of any target (AVX-512: 8), for stack buffers.
+inline constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
+
+/// N balls' components: part[p] holds the N doubles from 3 i + p N on, for balls i .. i + N - 1.
+struct Flat {
+  DoubleVec part[3];
+};
+
+inline Flat load_flat(const double* from) noexcept {
+  const Doubles d;
+  const std::size_t n = hn::Lanes(d);
+  return {{hn::LoadU(d, from), hn::LoadU(d, from + n), hn::LoadU(d, from + 2 * n)}};
+}
+inline void store_flat(double* to, const Flat& t) noexcept {
+  const Doubles d;
+  const std::size_t n = hn::Lanes(d);
+  for (int p = 0; p < 3; ++p) hn::StoreU(t.part[p], d, to + static_cast<std::size_t>(p) * n);
+}
+
+/// The lane lookups of spread(), built once per loop: part p, lane j takes ball (p N + j) / 3.
+class Spreader {
+ public:
+  Spreader() noexcept {
+    const Doubles d;
+    const std::size_t n = hn::Lanes(d);
+    alignas(64) std::int64_t ball[kMaxLanes];
+    for (std::size_t p = 0; p < 3; ++p) {
+      for (std::size_t j = 0; j < n; ++j) ball[j] = static_cast<std::int64_t>((p * n + j) / 3);
+      index_[p] = hn::SetTableIndices(d, ball);
+    }
+  }
+  /// One value per ball (lane k: ball k) repeated for each of its three components.
+  Flat operator()(DoubleVec per_ball) const noexcept {
+    return {{hn::TableLookupLanes(per_ball, index_[0]), hn::TableLookupLanes(per_ball, index_[1]),
+             hn::TableLookupLanes(per_ball, index_[2])}};
+  }
+  /// Part p of the spread alone.
+  DoubleVec part(DoubleVec per_ball, int p) const noexcept { return hn::TableLookupLanes(per_ball, index_[p]); }
+
+ private:
+  DoubleIndices index_[3];
+};
+
+/// A vector (x, y, z) repeated for each of the N balls.
+inline Flat repeat(const double v[3]) noexcept {
+  const Doubles d;
+  const std::size_t n = hn::Lanes(d);
+  alignas(64) double component[3 * kMaxLanes];
+  for (std::size_t k = 0; k < 3 * n; ++k) component[k] = v[k % 3];
+  return load_flat(component);
+}
+
+/// The sum of the lanes, in lane order.
+inline double sum_of_lanes(DoubleVec v) noexcept {
+  const Doubles d;
+  alignas(64) double lane[kMaxLanes];
+  hn::Store(v, d, lane);
+  double total = 0.0;
+  for (std::size_t k = 0; k < hn::Lanes(d); ++k) total += lane[k];
+  return total;
+}
+
+/// The largest of the lanes and 0, as std::max from 0 takes it (a NaN lane is passed over).
+inline double largest_of_lanes(DoubleVec v) noexcept {
+  const Doubles d;
+  alignas(64) double lane[kMaxLanes];
+  hn::Store(v, d, lane);
+  double most = 0.0;
+  for (std::size_t k = 0; k < hn::Lanes(d); ++k) most = std::max(most, lane[k]);
+  return most;
+}
+
+/// Per lane, std::max(most, value): value where it is greater, else most (a NaN value is passed over).
+inline DoubleVec keep_larger(DoubleVec most, DoubleVec value) noexcept {
+  return hn::IfThenElse(hn::Gt(value, most), value, most);
+}
+
+/// x^2 + y^2 + z^2 per lane, rounded as the plain per-ball loops round a sum of squares from 0:
+/// (x^2, then y fused, then z fused).
+inline DoubleVec fused_squared_norm(DoubleVec x, DoubleVec y, DoubleVec z) noexcept {
+  return hn::MulAdd(z, z, hn::MulAdd(y, y, hn::Mul(x, x)));
+}
+
+}  // namespace lanes
+
+}  // namespace pressdem
