@@ -67,6 +67,37 @@ class Spreader {
   DoubleIndices index_[3];
 };
 
+/// x, y and z of N balls from their flat components (the transpose of a spread), in registers: the
+/// vectors just computed need no store and reload. Output lane j of component c is flat element
+/// 3 j + c: lane (3 j + c) % N of part (3 j + c) / N, three lookups with one index and two selects.
+class ComponentSorter {
+ public:
+  ComponentSorter() noexcept {
+    const Doubles d;
+    const std::size_t n = hn::Lanes(d);
+    alignas(64) std::int64_t lane[kMaxLanes];
+    alignas(64) double in_part[2][kMaxLanes];
+    for (std::size_t c = 0; c < 3; ++c) {
+      for (std::size_t j = 0; j < n; ++j) {
+        lane[j] = static_cast<std::int64_t>((3 * j + c) % n);
+        for (std::size_t p = 0; p < 2; ++p) in_part[p][j] = (3 * j + c) / n == p ? 1.0 : 0.0;
+      }
+      index_[c] = hn::SetTableIndices(d, lane);
+      for (std::size_t p = 0; p < 2; ++p) from_[c][p] = hn::Gt(hn::Load(d, in_part[p]), hn::Zero(d));
+    }
+  }
+  /// Component c (0: x, 1: y, 2: z) of the N balls.
+  DoubleVec component(const Flat& t, int c) const noexcept {
+    const DoubleVec p0 = hn::TableLookupLanes(t.part[0], index_[c]), p1 = hn::TableLookupLanes(t.part[1], index_[c]);
+    const DoubleVec p2 = hn::TableLookupLanes(t.part[2], index_[c]);
+    return hn::IfThenElse(from_[c][0], p0, hn::IfThenElse(from_[c][1], p1, p2));
+  }
+
+ private:
+  DoubleIndices index_[3];
+  hn::Mask<Doubles> from_[3][2];  ///< [c][p]: the lanes of component c taken from part p
+};
+
 /// A vector (x, y, z) repeated for each of the N balls.
 inline Flat repeat(const double v[3]) noexcept {
   const Doubles d;

@@ -3,6 +3,7 @@
 /// physics/flat_lanes.hpp: lane k holds list entry or batch lane k, so their balls' values come
 /// from anywhere in the per-ball arrays (gathers), from a window of nearby balls (NearBalls: the
 /// rows of a neighbour list ascend), and the lanes that pass a test are compressed to the front.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -29,10 +30,32 @@ inline hn::Vec<Int64s> component_index(Uint32Vec index, int c) noexcept {
 }
 
 /// Item index[k] of a plain x, y, z array (component c of item i at [3 i + c]) for the N lanes.
-inline Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
-  const Doubles d;
-  return {hn::GatherIndex(d, xyz, component_index(index, 0)), hn::GatherIndex(d, xyz, component_index(index, 1)),
-          hn::GatherIndex(d, xyz, component_index(index, 2))};
+/// With four or eight lanes: a masked load of each item's three components (never past the array)
+/// and a transpose by even and odd lanes, the same values as three gathers at less than half their
+/// cost; with fewer, gathers.
+template <class D = Doubles>  // a template, so that the branch for the other lane counts is not compiled
+Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
+  const D d;
+  constexpr std::size_t n = hn::MaxLanes(D());
+  if constexpr (n == 4 || n == 8) {
+    alignas(32) std::uint32_t item[n];
+    hn::Store(index, Uint32s(), item);
+    const hn::CappedTag<double, 4> d4;
+    auto at = [&](std::size_t k) { return hn::MaskedLoad(hn::FirstN(d4, 3), d4, xyz + 3 * std::size_t{item[k]}); };
+    // Unqualified calls of Highway ops on d (found by argument-dependent lookup at instantiation):
+    // targets of fewer lanes lack some of them.
+    hn::Vec<D> quarter[4];  // x y z 0 of one item (four lanes), or of two (eight)
+    for (std::size_t q = 0; q < 4; ++q) {
+      if constexpr (n == 8) quarter[q] = Combine(d, at(2 * q + 1), at(2 * q));
+      else quarter[q] = at(q);
+    }
+    const DoubleVec xz01 = ConcatEven(d, quarter[1], quarter[0]), xz23 = ConcatEven(d, quarter[3], quarter[2]);
+    const DoubleVec y01 = ConcatOdd(d, quarter[1], quarter[0]), y23 = ConcatOdd(d, quarter[3], quarter[2]);
+    return {ConcatEven(d, xz23, xz01), ConcatEven(d, y23, y01), ConcatOdd(d, xz23, xz01)};
+  } else {
+    return {hn::GatherIndex(d, xyz, component_index(index, 0)), hn::GatherIndex(d, xyz, component_index(index, 1)),
+            hn::GatherIndex(d, xyz, component_index(index, 2))};
+  }
 }
 
 /// per_ball[ball[k]] for the N lanes.
@@ -102,12 +125,31 @@ inline DoubleVec squared_distance(DoubleVec dx, DoubleVec dy, DoubleVec dz) noex
   return hn::MulAdd(dz, dz, hn::Add(rounded(hn::Mul(dx, dx)), rounded(hn::Mul(dy, dy))));
 }
 
+/// Per mask of up to eight lanes, the order of compress_to(): nibble t is the t-th selected lane,
+/// then the unselected lanes follow. (Highway 1.0.3's Compress of 64-bit lanes copies its table of
+/// this kind to the stack at every call; this one stays in place.)
+inline constexpr auto kCompressOrder = [] {
+  std::array<std::uint32_t, 256> order{};
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    unsigned t = 0;
+    for (unsigned pass = 0; pass < 2; ++pass)
+      for (unsigned lane = 0; lane < 8; ++lane)
+        if ((mask >> lane & 1u) == (pass == 0 ? 1u : 0u)) order[mask] |= lane << (4 * t++);
+  }
+  return order;
+}();
+
 /// The lanes of `value` selected by `keep` (bit k: lane k), in order, stored at `to` with the
 /// other lanes after them (N values written: the ones past the kept lanes are overwritten later).
 template <class D>
-void compress_to(D d, typename hn::TFromD<D>* to, unsigned keep, hn::Vec<D> value) noexcept {
-  const std::uint8_t bits[8] = {static_cast<std::uint8_t>(keep)};
-  hn::StoreU(hn::Compress(value, hn::LoadMaskBits(d, bits)), d, to);
+void compress_to(D d, hn::TFromD<D>* to, unsigned keep, hn::Vec<D> value) noexcept {
+  const hn::RebindToUnsigned<D> du;
+  const hn::RebindToSigned<D> di;
+  using Unsigned = hn::TFromD<decltype(du)>;
+  const auto shift = hn::ShiftLeft<2>(hn::Iota(du, 0));  // 4 k in lane k
+  const auto lane = hn::And(hn::Shr(hn::Set(du, static_cast<Unsigned>(kCompressOrder[keep])), shift),
+                            hn::Set(du, static_cast<Unsigned>(hn::Lanes(d) - 1)));
+  hn::StoreU(hn::TableLookupLanes(value, hn::IndicesFromVec(d, hn::BitCast(di, lane))), d, to);
 }
 
 }  // namespace pressdem::lanes

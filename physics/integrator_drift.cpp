@@ -27,6 +27,7 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
     const lanes::Doubles d;
     const std::size_t n = hn::Lanes(d);
     const lanes::Spreader spread;
+    const lanes::ComponentSorter sort;
     const lanes::Flat gravity = lanes::repeat(g);
     const lanes::DoubleVec zero = hn::Zero(d), dt_n = hn::Set(d, dt), half_dt_n = hn::Set(d, half_dt);
     lanes::DoubleVec height_n = zero, probe_n = zero, moved_n = zero, speed_n = zero;
@@ -47,9 +48,8 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
         lanes::store_flat(velocity + c0, v);
         lanes::store_flat(omega + c0, w);
         lanes::store_flat(position + c0, x);
-        lanes::DoubleVec vx, vy, vz;  // the stored velocities by component
-        hn::LoadInterleaved3(d, velocity + c0, vx, vy, vz);
-        speed_n = lanes::keep_larger(speed_n, lanes::fused_squared_norm(vx, vy, vz));
+        const lanes::DoubleVec u2 = lanes::fused_squared_norm(sort.component(v, 0), sort.component(v, 1), sort.component(v, 2));
+        speed_n = lanes::keep_larger(speed_n, u2);
       }
       const lanes::Flat none{{zero, zero, zero}};
       lanes::store_flat(force + c0, none);
@@ -60,10 +60,10 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
         probe_n = hn::Add(probe_n, x.part[p]);
       }
       if constexpr (Built) {
-        lanes::DoubleVec px, py, pz, rx, ry, rz;
-        hn::LoadInterleaved3(d, position + c0, px, py, pz);
-        hn::LoadInterleaved3(d, reference + c0, rx, ry, rz);
-        const lanes::DoubleVec d2 = lanes::fused_squared_norm(hn::Sub(px, rx), hn::Sub(py, ry), hn::Sub(pz, rz));
+        const lanes::Flat ref = lanes::load_flat(reference + c0);
+        lanes::Flat moved;
+        for (int p = 0; p < 3; ++p) moved.part[p] = hn::Sub(x.part[p], ref.part[p]);
+        const lanes::DoubleVec d2 = lanes::fused_squared_norm(sort.component(moved, 0), sort.component(moved, 1), sort.component(moved, 2));
         moved_n = lanes::keep_larger(moved_n, d2);  // as std::max: a NaN d2 is passed over
       }
     }

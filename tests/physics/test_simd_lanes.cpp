@@ -1,8 +1,9 @@
 /// The Highway lane helpers of the SIMD kernels (physics/flat_lanes.hpp, physics/gather_lanes.hpp)
 /// against plain loops, for every lane position of the build's vector width N: the spread of
-/// per-ball values over the flat components, the repeat of a constant vector, the gathers and the
-/// near-ball window of x, y, z, the compress of selected lanes, the lane sums and maxima (NaN passed
-/// over) and the squared distance's rounding.
+/// per-ball values over the flat components and its transpose, the repeat of a constant vector, the
+/// gathers and the near-ball window of x, y, z, the compress of selected lanes, the lane sums and
+/// maxima (NaN passed over) and the squared distance's rounding.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -59,6 +60,19 @@ TEST_CASE("repeat gives every flat component lane its component of the vector", 
     for (std::size_t j = 0; j < N; ++j) {
       CAPTURE(N, p, j);
       REQUIRE(got[j] == v[(p * N + j) % 3]);
+    }
+  }
+}
+
+TEST_CASE("ComponentSorter gives the x, y and z of every ball from its flat components", "[unit][simd]") {
+  const std::vector<double> xyz = numbered_xyz(N);
+  const Flat flat = load_flat(xyz.data());
+  const ComponentSorter sort;
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<double> got = lanes_of(sort.component(flat, c));
+    for (std::size_t k = 0; k < N; ++k) {
+      CAPTURE(N, c, k);
+      REQUIRE(got[k] == xyz[3 * k + c]);
     }
   }
 }
@@ -165,7 +179,10 @@ TEST_CASE("the lane sums and maxima take the lanes in order and pass a NaN over"
     CAPTURE(N, k);
     REQUIRE(sum_of_lanes(hn::LoadU(Doubles(), value.data())) == sum);
     value[k] = nan;
-    REQUIRE(largest_of_lanes(hn::LoadU(Doubles(), value.data())) == (N == 1 ? 0.0 : 0.1 * static_cast<double>(N - (k + 1 == N))));
+    double largest = 0.0;  // of the other lanes and 0
+    for (std::size_t j = 0; j < N; ++j)
+      if (j != k) largest = std::max(largest, value[j]);
+    REQUIRE(largest_of_lanes(hn::LoadU(Doubles(), value.data())) == largest);
     // keep_larger: a NaN value leaves the running maximum, a larger one replaces it.
     value[k] = nan;
     const std::vector<double> kept = lanes_of(keep_larger(hn::LoadU(Doubles(), most.data()), hn::LoadU(Doubles(), value.data())));
