@@ -12,6 +12,7 @@
 #include "io/memory_estimate.hpp"
 #include "io/scene_sections.hpp"
 #include "physics/contact_model_registry.hpp"
+#include "physics/damping_model_registry.hpp"
 #include "physics/simulation.hpp"
 
 namespace pressdem {
@@ -34,18 +35,16 @@ void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
 }
 
 void read_damping(YamlMap m, SimulationConfig& c) {
-  const std::string model = m.choice("model", {"local", "viscous", "none"}, "local");
+  const std::string model = m.choice("model", damping_model_names(), "local");
+  c.damping = *find_damping_model(model);
+  // The built-in models' parameters (a model with parameters of its own reads them here too).
   if (model == "local") {
-    c.damping = DampingModel::local;
     c.local_damping = m.number("coefficient", 0.14, {0.0, 1.0, false, true});
   } else if (model == "viscous") {
-    c.damping = DampingModel::viscous;
     const double ratio = m.number("coefficient", 0.14, {0.0, 1.0, false, true});
     c.particle_contact.viscous_ratio = c.wall_contact.viscous_ratio = ratio;
     const bool pull = m.boolean("allow_pulling", false);
     c.particle_contact.allow_pulling = c.wall_contact.allow_pulling = pull;
-  } else {
-    c.damping = DampingModel::none;
   }
   m.finish();
 }

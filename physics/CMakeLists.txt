@@ -2,6 +2,7 @@ add_library(pressdem_physics STATIC
   ball_changes.cpp
   contact_history.cpp
   contact_model_registry.cpp
+  damping_model_registry.cpp
   fill.cpp
   helicoid_sectors.cpp
   integrator_drift.cpp

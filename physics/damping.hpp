@@ -1,25 +1,38 @@
 #pragma once
-/// The damping model of a step, as the integrator's finish applies it (ARCHITECTURE.md §4): none,
-/// local (F_d = -alpha |F| sign(v) per component, on forces and torques) or viscous (the contacts'
-/// dashpot forces, summed per ball by the wall and pair contacts). Its work enters the ledger's
-/// damping term (physics/ledger_terms.hpp).
-#include "physics/engine_state.hpp"
+/// The damping slot (ARCHITECTURE.md §4): the damping models a scene can name (`damping.model`),
+/// each a policy type (physics/no_damping.hpp, physics/local_damping.hpp,
+/// physics/viscous_damping.hpp) with the integrator's finish kernel instantiated for it at compile
+/// time (finish_block_as<Model>, physics/finish_loop.hpp). The step calls its scene's model's
+/// kernel once per block. The registered models are listed in physics/damping_model_registry.cpp.
+/// A model's work enters the ledger's damping term (physics/ledger_terms.hpp).
+#include <cstddef>
+#include <string_view>
 
 namespace pressdem {
 
-enum class Damping { none, local, viscous };
+struct EngineState;
+struct NoDamping;
+struct LocalDamping;
+struct ViscousDamping;
 
-/// The model of this step: local with a positive coefficient, viscous when the dashpot sums exist
-/// (kick_drift_and_measure() sizes them), else none.
-inline Damping damping_model(const EngineState& engine) noexcept {
-  if (engine.config.damping == DampingModel::local && engine.config.local_damping > 0.0) return Damping::local;
-  if (!engine.dashpot_force.empty()) return Damping::viscous;
-  return Damping::none;
-}
+/// Block `block`'s finish with the damping model Model (physics/finish_loop.hpp).
+template <class Model>
+void finish_block_as(EngineState& engine, std::size_t block, bool kick);
 
-/// Local damping's term -magnitude sign(rate) (magnitude >= 0) as two selects instead of an integer
-/// sign, which g++ vectorises with fewer instructions: -magnitude for rate > 0, +magnitude for
-/// rate < 0, 0 at rest.
-inline double opposing(double magnitude, double rate) { return rate > 0.0 ? -magnitude : (rate < 0.0 ? magnitude : 0.0); }
+/// One registered damping model: its name in a scene and its instantiation of the finish.
+struct DampingModel {
+  std::string_view name;
+  void (*finish_block)(EngineState& engine, std::size_t block, bool kick) = nullptr;  ///< finish_block_as<Model>
+
+  bool operator==(const DampingModel& other) const noexcept { return name == other.name; }
+
+  /// The built-in models: `none`; `local` (Cundall's, F_d = -alpha |F| sign(v) per component, on
+  /// forces and torques); `viscous` (the contacts' dashpots, summed per ball by the contact loops).
+  static const DampingModel none, local, viscous;
+};
+
+inline constexpr DampingModel DampingModel::none{"none", &finish_block_as<NoDamping>};
+inline constexpr DampingModel DampingModel::local{"local", &finish_block_as<LocalDamping>};
+inline constexpr DampingModel DampingModel::viscous{"viscous", &finish_block_as<ViscousDamping>};
 
 }  // namespace pressdem

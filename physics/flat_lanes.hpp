@@ -28,26 +28,31 @@ using DoubleIndices = decltype(hn::SetTableIndices(Doubles(), static_cast<const 
 inline constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(double);
 
 /// N balls' components: part[p] holds the N doubles from 3 i + p N on, for balls i .. i + N - 1.
+/// D: the lanes (Doubles, or hn::CappedTag<double, 1> for one ball at a time).
+template <class D = Doubles>
 struct Flat {
-  DoubleVec part[3];
+  hn::Vec<D> part[3];
 };
 
-inline Flat load_flat(const double* from) noexcept {
-  const Doubles d;
+template <class D = Doubles>
+Flat<D> load_flat(const double* from, D d = D()) noexcept {
   const std::size_t n = hn::Lanes(d);
   return {{hn::LoadU(d, from), hn::LoadU(d, from + n), hn::LoadU(d, from + 2 * n)}};
 }
-inline void store_flat(double* to, const Flat& t) noexcept {
-  const Doubles d;
+template <class D = Doubles>
+void store_flat(double* to, const Flat<D>& t, D d = D()) noexcept {
   const std::size_t n = hn::Lanes(d);
   for (int p = 0; p < 3; ++p) hn::StoreU(t.part[p], d, to + static_cast<std::size_t>(p) * n);
 }
 
 /// The lane lookups of spread(), built once per loop: part p, lane j takes ball (p N + j) / 3.
+template <class D = Doubles>
 class Spreader {
+  using V = hn::Vec<D>;
+
  public:
   Spreader() noexcept {
-    const Doubles d;
+    const D d;
     const std::size_t n = hn::Lanes(d);
     alignas(64) std::int64_t ball[kMaxLanes];
     for (std::size_t p = 0; p < 3; ++p) {
@@ -56,15 +61,15 @@ class Spreader {
     }
   }
   /// One value per ball (lane k: ball k) repeated for each of its three components.
-  Flat operator()(DoubleVec per_ball) const noexcept {
+  Flat<D> operator()(V per_ball) const noexcept {
     return {{hn::TableLookupLanes(per_ball, index_[0]), hn::TableLookupLanes(per_ball, index_[1]),
              hn::TableLookupLanes(per_ball, index_[2])}};
   }
   /// Part p of the spread alone.
-  DoubleVec part(DoubleVec per_ball, int p) const noexcept { return hn::TableLookupLanes(per_ball, index_[p]); }
+  V part(V per_ball, int p) const noexcept { return hn::TableLookupLanes(per_ball, index_[p]); }
 
  private:
-  DoubleIndices index_[3];
+  decltype(hn::SetTableIndices(D(), static_cast<const std::int64_t*>(nullptr))) index_[3];
 };
 
 /// x, y and z of N balls from their flat components (the transpose of a spread), in registers: the
@@ -87,7 +92,7 @@ class ComponentSorter {
     }
   }
   /// Component c (0: x, 1: y, 2: z) of the N balls.
-  DoubleVec component(const Flat& t, int c) const noexcept {
+  DoubleVec component(const Flat<>& t, int c) const noexcept {
     const DoubleVec p0 = hn::TableLookupLanes(t.part[0], index_[c]), p1 = hn::TableLookupLanes(t.part[1], index_[c]);
     const DoubleVec p2 = hn::TableLookupLanes(t.part[2], index_[c]);
     return hn::IfThenElse(from_[c][0], p0, hn::IfThenElse(from_[c][1], p1, p2));
@@ -99,19 +104,19 @@ class ComponentSorter {
 };
 
 /// A vector (x, y, z) repeated for each of the N balls.
-inline Flat repeat(const double v[3]) noexcept {
-  const Doubles d;
+template <class D = Doubles>
+Flat<D> repeat(const double v[3], D d = D()) noexcept {
   const std::size_t n = hn::Lanes(d);
   alignas(64) double component[3 * kMaxLanes];
   for (std::size_t k = 0; k < 3 * n; ++k) component[k] = v[k % 3];
-  return load_flat(component);
+  return load_flat(component, d);
 }
 
 /// The sum of the lanes, in lane order.
-inline double sum_of_lanes(DoubleVec v) noexcept {
-  const Doubles d;
+template <class D = Doubles>
+double sum_of_lanes(hn::Vec<D> v, D d = D()) noexcept {
   alignas(64) double lane[kMaxLanes];
-  hn::Store(v, d, lane);
+  hn::StoreU(v, d, lane);
   double total = 0.0;
   for (std::size_t k = 0; k < hn::Lanes(d); ++k) total += lane[k];
   return total;

@@ -3,11 +3,9 @@
 /// around the force phase (ARCHITECTURE.md §3): kick_drift_and_measure() gives the first half kick
 /// and the drift and zeroes the forces; finish_block() completes a block's forces (gravity, the
 /// gathered records, damping), gives the second half kick and sums the kinetic and damping terms.
-/// Each per-ball loop exists as AVX-512, AVX2 and plain `omp simd` code with the same per-ball
-/// arithmetic (ARCHITECTURE.md §10).
+/// Each per-ball loop is one Highway loop over N balls at a time (ARCHITECTURE.md §10); the finish
+/// is a template on the scene's damping model (physics/damping.hpp, physics/finish_loop.hpp).
 #include <cstddef>
-
-#include "physics/damping.hpp"
 
 namespace pressdem {
 
@@ -20,9 +18,10 @@ struct EngineState;
 template <bool Move>
 void kick_drift_and_measure(EngineState& engine);
 
-/// Block b's gather of records (gather_records()), gravity, damping of `model`, with kick the
-/// second half kick; its kinetic and damping sums into finish_sums[b], and the id of its first
-/// ball with a non-finite state when the sums or the positions are not finite.
-void finish_block(EngineState& engine, std::size_t b, bool kick, Damping model);
+/// Block b's gather of records (gather_records()), gravity, damping of the scene's model
+/// (config.damping), with kick the second half kick; its kinetic and damping sums into
+/// finish_sums[b], and the id of its first ball with a non-finite state when the sums or the
+/// positions are not finite.
+void finish_block(EngineState& engine, std::size_t b, bool kick);
 
 }  // namespace pressdem

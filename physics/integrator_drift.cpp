@@ -26,20 +26,20 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
   {
     const lanes::Doubles d;
     const std::size_t n = hn::Lanes(d);
-    const lanes::Spreader spread;
+    const lanes::Spreader<> spread;
     const lanes::ComponentSorter sort;
-    const lanes::Flat gravity = lanes::repeat(g);
+    const lanes::Flat<> gravity = lanes::repeat(g);
     const lanes::DoubleVec zero = hn::Zero(d), dt_n = hn::Set(d, dt), half_dt_n = hn::Set(d, half_dt);
     lanes::DoubleVec height_n = zero, probe_n = zero, moved_n = zero, speed_n = zero;
     for (; first + n <= end; first += n) {
       const std::size_t i = first;
       const std::size_t c0 = 3 * i;
-      lanes::Flat x = lanes::load_flat(position + c0);
+      lanes::Flat<> x = lanes::load_flat(position + c0);
       if constexpr (Move) {
-        const lanes::Flat half_dt_inv_mass = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_mass + i)));
-        const lanes::Flat half_dt_inv_inertia = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_inertia + i)));
-        const lanes::Flat f = lanes::load_flat(force + c0), t = lanes::load_flat(torque + c0);
-        lanes::Flat v = lanes::load_flat(velocity + c0), w = lanes::load_flat(omega + c0);
+        const lanes::Flat<> half_dt_inv_mass = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_mass + i)));
+        const lanes::Flat<> half_dt_inv_inertia = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_inertia + i)));
+        const lanes::Flat<> f = lanes::load_flat(force + c0), t = lanes::load_flat(torque + c0);
+        lanes::Flat<> v = lanes::load_flat(velocity + c0), w = lanes::load_flat(omega + c0);
         for (int p = 0; p < 3; ++p) {
           v.part[p] = hn::MulAdd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
           w.part[p] = hn::MulAdd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
@@ -51,17 +51,17 @@ void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, Positi
         const lanes::DoubleVec u2 = lanes::fused_squared_norm(sort.component(v, 0), sort.component(v, 1), sort.component(v, 2));
         speed_n = lanes::keep_larger(speed_n, u2);
       }
-      const lanes::Flat none{{zero, zero, zero}};
+      const lanes::Flat<> none{{zero, zero, zero}};
       lanes::store_flat(force + c0, none);
       lanes::store_flat(torque + c0, none);
-      const lanes::Flat m = spread(hn::LoadU(d, mass + i));
+      const lanes::Flat<> m = spread(hn::LoadU(d, mass + i));
       for (int p = 0; p < 3; ++p) {
         height_n = hn::MulAdd(hn::Mul(m.part[p], gravity.part[p]), x.part[p], height_n);
         probe_n = hn::Add(probe_n, x.part[p]);
       }
       if constexpr (Built) {
-        const lanes::Flat ref = lanes::load_flat(reference + c0);
-        lanes::Flat moved;
+        const lanes::Flat<> ref = lanes::load_flat(reference + c0);
+        lanes::Flat<> moved;
         for (int p = 0; p < 3; ++p) moved.part[p] = hn::Sub(x.part[p], ref.part[p]);
         const lanes::DoubleVec d2 = lanes::fused_squared_norm(sort.component(moved, 0), sort.component(moved, 1), sort.component(moved, 2));
         moved_n = lanes::keep_larger(moved_n, d2);  // as std::max: a NaN d2 is passed over

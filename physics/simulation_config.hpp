@@ -3,21 +3,16 @@
 #include "core/vec3.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/contact_model_registry.hpp"
+#include "physics/damping.hpp"
 #include "physics/guards.hpp"
 
 namespace pressdem {
-
-/// Damping models. `local` is Cundall's non-viscous damping (PFC): per component
-/// F_d = -alpha |F| sign(v) on the total unbalanced force, gravity included, and likewise on the
-/// torque; a freely falling ball therefore accelerates at (1 - alpha) g. `viscous` puts dashpots
-/// with the contact law's damping ratio on each contact.
-enum class DampingModel { none, local, viscous };
 
 struct SimulationConfig {
   ContactModel contact_model = linear_contact_model();  ///< the contact law, for pairs and walls
   ContactParameters particle_contact;          ///< ball-ball parameters of the law
   ContactParameters wall_contact;              ///< ball-wall parameters of the law
-  DampingModel damping = DampingModel::local;
+  DampingModel damping = DampingModel::local;  ///< the damping model (physics/damping.hpp)
   double local_damping = 0.14;                 ///< alpha of the local model (-), 0 <= alpha < 1
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);        ///< m/s^2
   double dt = 1e-5;                            ///< time step (s)

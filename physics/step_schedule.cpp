@@ -5,7 +5,6 @@
 
 #include <omp.h>
 
-#include "physics/damping.hpp"
 #include "physics/engine_state.hpp"
 #include "physics/integrator.hpp"
 #include "physics/ledger_terms.hpp"
@@ -33,7 +32,6 @@ void compute_forces_and_finish(EngineState& engine, bool kick) {
   engine.hand_over.wall_done.resize(blocks);
   engine.hand_over.region_done.resize(kPairRegions);
   const std::uint64_t round = ++engine.hand_over.round;
-  const Damping model = damping_model(engine);
   // Thread t owns the pair regions of its share and their blocks (share_first_block): it takes the
   // wall contacts of its blocks (the drift's), then the pair regions of its share from the back
   // (those over its freshest blocks first) and the others' from their back (the next their owner
@@ -49,7 +47,7 @@ void compute_forces_and_finish(EngineState& engine, bool kick) {
   engine.hand_over.walls_done_at = engine.hand_over.pairs_done_at = omp_get_wtime();
   auto finish = [&](std::size_t b) {
     engine.hand_over.region_done.wait_all_done(engine.records.block_regions[b].first, engine.records.block_regions[b].last, round);
-    finish_block(engine, b, kick, model);
+    finish_block(engine, b, kick);
   };
 #pragma omp parallel
   {

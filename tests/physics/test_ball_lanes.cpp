@@ -1,6 +1,6 @@
-/// The per-ball loops take eight balls at a time where the target has 512-bit vectors and the rest
-/// one by one (physics/flat_components.hpp). Both must advance a ball alike, to the bit: eleven balls
-/// in the same state (eight in the vector part, three in the plain tail) must stay in the same state.
+/// The per-ball loops take N balls at a time (the vector width: eight with AVX-512) and the rest one
+/// by one (physics/flat_lanes.hpp). Both must advance a ball alike, to the bit: eleven balls in the
+/// same state (eight in the vector part, three in the tail with AVX-512) must stay in the same state.
 #include <catch2/catch.hpp>
 
 #include "ball_scene.hpp"
@@ -30,7 +30,7 @@ Simulation eleven_alike(DampingModel damping) {
 TEST_CASE("eleven balls in one state stay in one state, whichever per-ball loop takes them", "[integration]") {
   single_thread();
   const DampingModel damping = GENERATE(DampingModel::none, DampingModel::local, DampingModel::viscous);
-  CAPTURE(static_cast<int>(damping));
+  CAPTURE(damping.name);
   Simulation sim = eleven_alike(damping);
   sim.run(25);  // 0.25 ms, inside the 0.33 ms the rebound takes
   const ParticleStore& p = sim.particles();

@@ -42,7 +42,7 @@ Uint32Vec indices(const std::vector<std::uint32_t>& from) { return hn::LoadU(Uin
 TEST_CASE("spread gives every flat component lane the value of its ball", "[unit][simd]") {
   std::vector<double> per_ball(N);
   for (std::size_t k = 0; k < N; ++k) per_ball[k] = 10.0 + static_cast<double>(k);
-  const Flat spread = Spreader()(hn::LoadU(Doubles(), per_ball.data()));
+  const Flat<> spread = Spreader<>()(hn::LoadU(Doubles(), per_ball.data()));
   for (int p = 0; p < 3; ++p) {
     const std::vector<double> got = lanes_of(spread.part[p]);
     for (std::size_t j = 0; j < N; ++j) {
@@ -54,7 +54,7 @@ TEST_CASE("spread gives every flat component lane the value of its ball", "[unit
 
 TEST_CASE("repeat gives every flat component lane its component of the vector", "[unit][simd]") {
   const double v[3] = {1.5, -2.5, 3.25};
-  const Flat repeated = repeat(v);
+  const Flat<> repeated = repeat(v);
   for (int p = 0; p < 3; ++p) {
     const std::vector<double> got = lanes_of(repeated.part[p]);
     for (std::size_t j = 0; j < N; ++j) {
@@ -66,7 +66,7 @@ TEST_CASE("repeat gives every flat component lane its component of the vector", 
 
 TEST_CASE("ComponentSorter gives the x, y and z of every ball from its flat components", "[unit][simd]") {
   const std::vector<double> xyz = numbered_xyz(N);
-  const Flat flat = load_flat(xyz.data());
+  const Flat<> flat = load_flat(xyz.data());
   const ComponentSorter sort;
   for (int c = 0; c < 3; ++c) {
     const std::vector<double> got = lanes_of(sort.component(flat, c));
