@@ -23,5 +23,7 @@ add_library(pressdem_physics STATIC
 )
 target_include_directories(pressdem_physics PUBLIC ${CMAKE_SOURCE_DIR} ${HWY_INCLUDE_DIR})
 # Static dispatch only: Highway compiles the kernels for the target -march names, and no other.
-target_compile_definitions(pressdem_physics PUBLIC HWY_COMPILE_ONLY_STATIC=1)
+# HWY_DISABLE_PCLMUL_AES: the kernels use no AES or carry-less multiply, so Highway's AVX2 target
+# must not require them (else x86-64-v3 gets the two-lane SSE4 target, whose MulAdd is not fused).
+target_compile_definitions(pressdem_physics PUBLIC HWY_COMPILE_ONLY_STATIC=1 HWY_DISABLE_PCLMUL_AES=1)
 target_link_libraries(pressdem_physics PUBLIC pressdem_geometry pressdem_core)

@@ -9,9 +9,11 @@
 #include "physics/damping.hpp"
 #include "physics/engine_state.hpp"
 #include "physics/flat_lanes.hpp"
+#include "physics/local_damping.hpp"  // the built-in models (DampingModel::local, ...) instantiate here
 #include "physics/no_damping.hpp"
 #include "physics/pair_records.hpp"
 #include "physics/plain_balls.hpp"
+#include "physics/viscous_damping.hpp"
 
 namespace pressdem {
 

@@ -75,10 +75,13 @@ class Spreader {
 /// x, y and z of N balls from their flat components (the transpose of a spread), in registers: the
 /// vectors just computed need no store and reload. Output lane j of component c is flat element
 /// 3 j + c: lane (3 j + c) % N of part (3 j + c) / N, three lookups with one index and two selects.
+template <class D = Doubles>
 class ComponentSorter {
+  using V = hn::Vec<D>;
+
  public:
   ComponentSorter() noexcept {
-    const Doubles d;
+    const D d;
     const std::size_t n = hn::Lanes(d);
     alignas(64) std::int64_t lane[kMaxLanes];
     alignas(64) double in_part[2][kMaxLanes];
@@ -92,15 +95,15 @@ class ComponentSorter {
     }
   }
   /// Component c (0: x, 1: y, 2: z) of the N balls.
-  DoubleVec component(const Flat<>& t, int c) const noexcept {
-    const DoubleVec p0 = hn::TableLookupLanes(t.part[0], index_[c]), p1 = hn::TableLookupLanes(t.part[1], index_[c]);
-    const DoubleVec p2 = hn::TableLookupLanes(t.part[2], index_[c]);
+  V component(const Flat<D>& t, int c) const noexcept {
+    const V p0 = hn::TableLookupLanes(t.part[0], index_[c]), p1 = hn::TableLookupLanes(t.part[1], index_[c]);
+    const V p2 = hn::TableLookupLanes(t.part[2], index_[c]);
     return hn::IfThenElse(from_[c][0], p0, hn::IfThenElse(from_[c][1], p1, p2));
   }
 
  private:
-  DoubleIndices index_[3];
-  hn::Mask<Doubles> from_[3][2];  ///< [c][p]: the lanes of component c taken from part p
+  decltype(hn::SetTableIndices(D(), static_cast<const std::int64_t*>(nullptr))) index_[3];
+  hn::Mask<D> from_[3][2];  ///< [c][p]: the lanes of component c taken from part p
 };
 
 /// A vector (x, y, z) repeated for each of the N balls.
@@ -123,23 +126,25 @@ double sum_of_lanes(hn::Vec<D> v, D d = D()) noexcept {
 }
 
 /// The largest of the lanes and 0, as std::max from 0 takes it (a NaN lane is passed over).
-inline double largest_of_lanes(DoubleVec v) noexcept {
-  const Doubles d;
+template <class D = Doubles>
+double largest_of_lanes(hn::Vec<D> v, D d = D()) noexcept {
   alignas(64) double lane[kMaxLanes];
-  hn::Store(v, d, lane);
+  hn::StoreU(v, d, lane);
   double most = 0.0;
   for (std::size_t k = 0; k < hn::Lanes(d); ++k) most = std::max(most, lane[k]);
   return most;
 }
 
 /// Per lane, std::max(most, value): value where it is greater, else most (a NaN value is passed over).
-inline DoubleVec keep_larger(DoubleVec most, DoubleVec value) noexcept {
+template <class V>
+V keep_larger(V most, V value) noexcept {
   return hn::IfThenElse(hn::Gt(value, most), value, most);
 }
 
 /// x^2 + y^2 + z^2 per lane, rounded as the plain per-ball loops round a sum of squares from 0:
 /// (x^2, then y fused, then z fused).
-inline DoubleVec fused_squared_norm(DoubleVec x, DoubleVec y, DoubleVec z) noexcept {
+template <class V>
+V fused_squared_norm(V x, V y, V z) noexcept {
   return hn::MulAdd(z, z, hn::MulAdd(y, y, hn::Mul(x, x)));
 }
 

@@ -112,16 +112,19 @@ unsigned mask_bits(D d, hn::Mask<D> mask) noexcept {
 /// v as it is, but opaque to the compiler: a product passed through it is not fused into a later
 /// sum. (Highway's emulated target, for x86-64 without SSSE3, keeps vectors as arrays; it has no
 /// fused operations to keep apart.)
-inline DoubleVec rounded(DoubleVec v) noexcept {
+template <class V>
+V rounded(V v) noexcept {
 #if HWY_TARGET != HWY_EMU128
   asm("" : "+x"(v.raw));
 #endif
   return v;
 }
 
-/// dx^2 + dy^2 + dz^2 per lane, rounded as the plain loops' Vec3::squaredNorm() rounds it:
-/// (dx^2 + dy^2) + dz^2 with the last term fused.
-inline DoubleVec squared_distance(DoubleVec dx, DoubleVec dy, DoubleVec dz) noexcept {
+/// dx^2 + dy^2 + dz^2 per lane: (dx^2 + dy^2) + dz^2 with the last term fused (as the plain
+/// loops' Vec3::squaredNorm() rounds it with AVX-512). The pair filter's rest of fewer than N
+/// entries takes it on one lane, so that every entry rounds alike whatever Eigen does.
+template <class V>
+V squared_distance(V dx, V dy, V dz) noexcept {
   return hn::MulAdd(dz, dz, hn::Add(rounded(hn::Mul(dx, dx)), rounded(hn::Mul(dy, dy))));
 }
 

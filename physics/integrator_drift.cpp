@@ -11,93 +11,92 @@
 
 namespace pressdem {
 
-/// kick_drift_and_measure() of balls begin .. end - 1; Built: the list's reference positions exist.
+namespace {
+
+/// The lane-wise sums of drift_balls.
+template <class D>
+struct DriftSums {
+  hn::Vec<D> height, probe, moved2, speed2;
+  explicit DriftSums(D d) noexcept : height(hn::Zero(d)), probe(height), moved2(height), speed2(height) {}
+};
+
+/// The per-loop constants of drift_lanes for the lanes of D.
+template <class D>
+struct DriftLanes {
+  lanes::Spreader<D> spread;
+  lanes::ComponentSorter<D> sort;
+  lanes::Flat<D> gravity;
+  explicit DriftLanes(const double g[3]) noexcept : gravity(lanes::repeat(g, D())) {}
+};
+
+/// kick_drift_and_measure() of balls i .. i + Lanes(d) - 1 on their components as they lie
+/// (physics/flat_lanes.hpp); the same code for every lane count (the block's N at a time, then its
+/// rest one at a time), so every ball rounds alike. Built: the list's reference positions exist.
+template <bool Move, bool Built, class D>
+void drift_lanes(D d, const EngineState& engine, const PlainBalls& b, const double* reference, std::size_t i,
+                 const DriftLanes<D>& c, DriftSums<D>& s) noexcept {
+  using V = hn::Vec<D>;
+  const double dt = engine.config.dt;
+  const V zero = hn::Zero(d);
+  const std::size_t c0 = 3 * i;
+  lanes::Flat<D> x = lanes::load_flat(b.position + c0, d);
+  if constexpr (Move) {
+    const V half_dt = hn::Set(d, 0.5 * dt);
+    const lanes::Flat<D> half_dt_inv_mass = c.spread(hn::Mul(half_dt, hn::LoadU(d, b.inv_mass + i)));
+    const lanes::Flat<D> half_dt_inv_inertia = c.spread(hn::Mul(half_dt, hn::LoadU(d, b.inv_inertia + i)));
+    const lanes::Flat<D> f = lanes::load_flat(b.force + c0, d), t = lanes::load_flat(b.torque + c0, d);
+    lanes::Flat<D> v = lanes::load_flat(b.velocity + c0, d), w = lanes::load_flat(b.omega + c0, d);
+    for (int p = 0; p < 3; ++p) {
+      v.part[p] = hn::MulAdd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
+      w.part[p] = hn::MulAdd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
+      x.part[p] = hn::MulAdd(hn::Set(d, dt), v.part[p], x.part[p]);
+    }
+    lanes::store_flat(b.velocity + c0, v, d);
+    lanes::store_flat(b.omega + c0, w, d);
+    lanes::store_flat(b.position + c0, x, d);
+    const V u2 = lanes::fused_squared_norm(c.sort.component(v, 0), c.sort.component(v, 1), c.sort.component(v, 2));
+    s.speed2 = lanes::keep_larger(s.speed2, u2);
+  }
+  const lanes::Flat<D> none{{zero, zero, zero}};
+  lanes::store_flat(b.force + c0, none, d);
+  lanes::store_flat(b.torque + c0, none, d);
+  const lanes::Flat<D> m = c.spread(hn::LoadU(d, b.mass + i));
+  for (int p = 0; p < 3; ++p) {
+    s.height = hn::MulAdd(hn::Mul(m.part[p], c.gravity.part[p]), x.part[p], s.height);
+    s.probe = hn::Add(s.probe, x.part[p]);
+  }
+  if constexpr (Built) {
+    const lanes::Flat<D> ref = lanes::load_flat(reference + c0, d);
+    lanes::Flat<D> moved;
+    for (int p = 0; p < 3; ++p) moved.part[p] = hn::Sub(x.part[p], ref.part[p]);
+    const V d2 = lanes::fused_squared_norm(c.sort.component(moved, 0), c.sort.component(moved, 1), c.sort.component(moved, 2));
+    s.moved2 = lanes::keep_larger(s.moved2, d2);  // as std::max: a NaN d2 is passed over
+  }
+}
+
+/// kick_drift_and_measure() of balls begin .. end - 1: N at a time, the rest (fewer than N) one at
+/// a time, with the same drift_lanes; the sums are taken lane-wise and so round differently from
+/// ball to ball sums.
 template <bool Move, bool Built>
 void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, PositionSums& sums) {
-  const double dt = engine.config.dt;
-  const double half_dt = 0.5 * dt;
-  const double g[3] = {engine.config.gravity.x(), engine.config.gravity.y(), engine.config.gravity.z()};
-  const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(engine.particles);
+  const PlainBalls b = plain_balls(engine.particles);
   const double* const reference = Built ? engine.neighbours.reference_position.front().data() : nullptr;
-  double potential = 0, probe = 0, moved2 = 0, speed2 = 0;
-  std::size_t first = begin;  // of the balls the plain loop below takes
-  // N balls at a time on their components as they lie (physics/flat_lanes.hpp): the same per-ball
-  // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
-  {
-    const lanes::Doubles d;
-    const std::size_t n = hn::Lanes(d);
-    const lanes::Spreader<> spread;
-    const lanes::ComponentSorter sort;
-    const lanes::Flat<> gravity = lanes::repeat(g);
-    const lanes::DoubleVec zero = hn::Zero(d), dt_n = hn::Set(d, dt), half_dt_n = hn::Set(d, half_dt);
-    lanes::DoubleVec height_n = zero, probe_n = zero, moved_n = zero, speed_n = zero;
-    for (; first + n <= end; first += n) {
-      const std::size_t i = first;
-      const std::size_t c0 = 3 * i;
-      lanes::Flat<> x = lanes::load_flat(position + c0);
-      if constexpr (Move) {
-        const lanes::Flat<> half_dt_inv_mass = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_mass + i)));
-        const lanes::Flat<> half_dt_inv_inertia = spread(hn::Mul(half_dt_n, hn::LoadU(d, inv_inertia + i)));
-        const lanes::Flat<> f = lanes::load_flat(force + c0), t = lanes::load_flat(torque + c0);
-        lanes::Flat<> v = lanes::load_flat(velocity + c0), w = lanes::load_flat(omega + c0);
-        for (int p = 0; p < 3; ++p) {
-          v.part[p] = hn::MulAdd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
-          w.part[p] = hn::MulAdd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
-          x.part[p] = hn::MulAdd(dt_n, v.part[p], x.part[p]);
-        }
-        lanes::store_flat(velocity + c0, v);
-        lanes::store_flat(omega + c0, w);
-        lanes::store_flat(position + c0, x);
-        const lanes::DoubleVec u2 = lanes::fused_squared_norm(sort.component(v, 0), sort.component(v, 1), sort.component(v, 2));
-        speed_n = lanes::keep_larger(speed_n, u2);
-      }
-      const lanes::Flat<> none{{zero, zero, zero}};
-      lanes::store_flat(force + c0, none);
-      lanes::store_flat(torque + c0, none);
-      const lanes::Flat<> m = spread(hn::LoadU(d, mass + i));
-      for (int p = 0; p < 3; ++p) {
-        height_n = hn::MulAdd(hn::Mul(m.part[p], gravity.part[p]), x.part[p], height_n);
-        probe_n = hn::Add(probe_n, x.part[p]);
-      }
-      if constexpr (Built) {
-        const lanes::Flat<> ref = lanes::load_flat(reference + c0);
-        lanes::Flat<> moved;
-        for (int p = 0; p < 3; ++p) moved.part[p] = hn::Sub(x.part[p], ref.part[p]);
-        const lanes::DoubleVec d2 = lanes::fused_squared_norm(sort.component(moved, 0), sort.component(moved, 1), sort.component(moved, 2));
-        moved_n = lanes::keep_larger(moved_n, d2);  // as std::max: a NaN d2 is passed over
-      }
-    }
-    potential = -lanes::sum_of_lanes(height_n);
-    probe = lanes::sum_of_lanes(probe_n);
-    moved2 = lanes::largest_of_lanes(moved_n);
-    speed2 = lanes::largest_of_lanes(speed_n);
-  }
-#pragma omp simd reduction(+ : potential, probe) reduction(max : moved2, speed2)
-  for (std::size_t i = first; i < end; ++i) {
-    double x[3], height = 0, sum = 0, d2 = 0, u2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      x[c] = position[3 * i + c];
-      if constexpr (Move) {
-        const double v = velocity[3 * i + c] + half_dt * inv_mass[i] * force[3 * i + c];
-        omega[3 * i + c] += half_dt * inv_inertia[i] * torque[3 * i + c];
-        velocity[3 * i + c] = v;
-        u2 += v * v;
-        x[c] += dt * v;
-        position[3 * i + c] = x[c];
-      }
-      force[3 * i + c] = 0.0;
-      torque[3 * i + c] = 0.0;
-      height += g[c] * x[c];
-      sum += x[c];
-      if constexpr (Built) d2 += (x[c] - reference[3 * i + c]) * (x[c] - reference[3 * i + c]);
-    }
-    potential -= mass[i] * height;
-    probe += sum;
-    moved2 = std::max(moved2, d2);
-    speed2 = std::max(speed2, u2);
-  }
-  sums = {potential, probe, moved2, speed2};
+  const double g[3] = {engine.config.gravity.x(), engine.config.gravity.y(), engine.config.gravity.z()};
+  const lanes::Doubles d;
+  const hn::CappedTag<double, 1> d1;
+  const DriftLanes<lanes::Doubles> constants(g);
+  const DriftLanes<hn::CappedTag<double, 1>> constants1(g);
+  DriftSums<lanes::Doubles> s(d);
+  DriftSums<hn::CappedTag<double, 1>> s1(d1);
+  std::size_t i = begin;
+  for (; i + hn::Lanes(d) <= end; i += hn::Lanes(d)) drift_lanes<Move, Built>(d, engine, b, reference, i, constants, s);
+  for (; i < end; ++i) drift_lanes<Move, Built>(d1, engine, b, reference, i, constants1, s1);
+  sums = {-(lanes::sum_of_lanes(s.height) + hn::GetLane(s1.height)), lanes::sum_of_lanes(s.probe) + hn::GetLane(s1.probe),
+          std::max(lanes::largest_of_lanes(s.moved2), lanes::largest_of_lanes(s1.moved2, d1)),
+          std::max(lanes::largest_of_lanes(s.speed2), lanes::largest_of_lanes(s1.speed2, d1))};
 }
+
+}  // namespace
 
 template <bool Move>
 void kick_drift_and_measure(EngineState& engine) {

@@ -49,11 +49,12 @@ inline PairArrays pair_arrays(EngineState& engine) noexcept {
 }
 
 /// The pair filter: appends the list entries from `first` on that touch to batch (entry, row,
-/// partner, dx .. dz, ri, rj), in list order, until the batch is full or the entries end at `end`,
+/// partner, dx .. dz, ri, rj), in list order, until the batch has no room for N more (or is full)
+/// or the entries end at `end`,
 /// and returns the first entry not looked at; clears the history and record of the entries that
 /// touched and are now apart. N entries at a time (the vector width) while the batch has room for
-/// N more, then one at a time; all one at a time unless small: the particle count fits an int32
-/// (NearBalls's lane offsets; entry indices travel as 32-bit lanes, any uint32 value).
+/// N more, the last fewer than N entries one at a time; all one at a time unless small: the
+/// particle count fits an int32 (NearBalls's lane offsets; entry indices travel as 32-bit lanes).
 template <bool Viscous>
 std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint32_t end, [[maybe_unused]] bool small,
                             PairBatch& batch) {
@@ -112,14 +113,21 @@ std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint3
         end_contact(e + static_cast<std::uint32_t>(std::countr_zero(ended)));
     }
     batch.count = count;
+    // The batch ends where the N-lane groups leave it (with room for fewer than N more), as every
+    // build ends it: the batch boundaries, and so the lanes a compiler-vectorised loop over the
+    // batch leaves to its scalar remainder, do not depend on how the rest is taken.
+    if (e < end && count > PairBatch::kSize - static_cast<int>(n)) return e;
   }
   // One entry at a time, each written to the next lane and counted only if it touches (no branch:
-  // rows of a few entries and scattered apart pairs would mispredict one).
+  // rows of a few entries and scattered apart pairs would mispredict one); the squared distance on
+  // one Highway lane, rounded as in the N lanes above.
+  const hn::CappedTag<double, 1> one;
   for (; e < end && batch.count < PairBatch::kSize; ++e) {
     const std::uint32_t i = row[e], j = partner[e];
     const double reach = radius[i] + radius[j];
     const Vec3 d = x[i] - x[j];
-    const bool touches = d.squaredNorm() < reach * reach;
+    const double d2 = hn::GetLane(lanes::squared_distance(hn::Set(one, d.x()), hn::Set(one, d.y()), hn::Set(one, d.z())));
+    const bool touches = d2 < reach * reach;
     const int k = batch.count;
     batch.entry[k] = e;
     batch.row[k] = i;

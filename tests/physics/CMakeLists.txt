@@ -86,6 +86,11 @@ pressdem_add_test(physics_contact_model
   LABELS physics
   LIBS pressdem_io)
 
+pressdem_add_test(physics_damping_model
+  SOURCES test_damping_model.cpp
+  LABELS physics
+  LIBS pressdem_io)
+
 ## Balls inserted and removed between steps (physics/ball_changes.hpp).
 pressdem_add_test(physics_ball_changes
   SOURCES test_ball_changes.cpp
@@ -128,7 +133,7 @@ set(pressdem_simd_sources
   ${CMAKE_SOURCE_DIR}/physics/integrator_finish.cpp)
 foreach(isa icelake-server haswell x86-64)
   add_test(NAME unit_compiles_for_${isa}
-    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -DHWY_COMPILE_ONLY_STATIC=1 -I${CMAKE_SOURCE_DIR}
+    COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -fopenmp -march=${isa} -DHWY_COMPILE_ONLY_STATIC=1 -DHWY_DISABLE_PCLMUL_AES=1 -I${CMAKE_SOURCE_DIR}
             ${pressdem_eigen_dirs} ${pressdem_simd_sources})
   set_tests_properties(unit_compiles_for_${isa} PROPERTIES LABELS unit)
 endforeach()
@@ -137,7 +142,7 @@ endforeach()
 ## physics/: physics/simulation.hpp compiles on its own and includes none of their headers (-H lists
 ## every header it includes).
 add_test(NAME unit_simulation_header_private
-  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=${PRESSDEM_ARCH} -DHWY_COMPILE_ONLY_STATIC=1 -I${CMAKE_SOURCE_DIR}
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++${CMAKE_CXX_STANDARD} -fsyntax-only -H -fopenmp -march=${PRESSDEM_ARCH} -DHWY_COMPILE_ONLY_STATIC=1 -DHWY_DISABLE_PCLMUL_AES=1 -I${CMAKE_SOURCE_DIR}
           ${pressdem_eigen_dirs} -x c++ ${CMAKE_SOURCE_DIR}/physics/simulation.hpp)
 set_tests_properties(unit_simulation_header_private PROPERTIES LABELS unit
   FAIL_REGULAR_EXPRESSION "physics/(engine_state|pair_batch|wall_batch|flat_lanes|gather_lanes|step_schedule)\\.hpp|hwy/highway\\.h")
