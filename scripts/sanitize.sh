@@ -27,12 +27,13 @@ fi
 # -O2 with debug information (RelWithDebInfo's level): readable stacks at a bearable speed. Not -O1:
 # g++ contracts a * b + c into one FMA only from -O2 (-fexpensive-optimizations), and the per-ball
 # loops' plain tails must round as their explicit-FMA vector parts do (physics_ball_lanes checks it
-# to the bit). -march=native keeps the engine's AVX2 / AVX-512 paths in, as in the Release build.
+# to the bit). PRESSDEM_ARCH=native gives the SIMD kernels this machine's vector width, as
+# scripts/setup.sh does for the Release build.
 configure() {  # folder sanitizers [more cmake arguments]
   local folder=$1 sanitizers=$2
   shift 2
   cmake -S . -B "$folder" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g -march=native -fno-math-errno -fno-trapping-math" \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g -fno-math-errno -fno-trapping-math" -DPRESSDEM_ARCH=native \
     "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g" \
     -DDEM_SANITIZE="$sanitizers" -DDEM_ENABLE_BENCH=OFF "${launcher[@]}" "$@" > /dev/null
 }
