@@ -23,7 +23,7 @@ struct Xyz {
 };
 
 /// 3 index + c per lane, as 64-bit gather indices (any uint32 index: no overflow).
-inline hn::Vec<Int64s> component_index(Uint32Vec index, int c) noexcept {
+HWY_INLINE hn::Vec<Int64s> component_index(Uint32Vec index, int c) noexcept {
   const Int64s di;
   const hn::Vec<Int64s> wide = hn::BitCast(di, hn::PromoteTo(Uint64s(), index));
   return hn::Add(hn::Add(hn::Add(wide, wide), wide), hn::Set(di, c));
@@ -34,7 +34,7 @@ inline hn::Vec<Int64s> component_index(Uint32Vec index, int c) noexcept {
 /// and a transpose by even and odd lanes, the same values as three gathers at less than half their
 /// cost; with fewer, gathers.
 template <class D = Doubles>  // a template, so that the branch for the other lane counts is not compiled
-Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
+HWY_INLINE Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
   const D d;
   constexpr std::size_t n = hn::MaxLanes(D());
   if constexpr (n == 4 || n == 8) {
@@ -59,7 +59,7 @@ Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
 }
 
 /// per_ball[ball[k]] for the N lanes.
-inline DoubleVec value_of(const double* per_ball, Uint32Vec ball) noexcept {
+HWY_INLINE DoubleVec value_of(const double* per_ball, Uint32Vec ball) noexcept {
   const Doubles d;
   return hn::GatherIndex(d, per_ball, hn::BitCast(Int64s(), hn::PromoteTo(Uint64s(), ball)));
 }
@@ -72,7 +72,7 @@ class NearBalls {
  public:
   /// Whether the lanes' balls `ball` qualify (and if so sets `near`), given `balls` balls in all,
   /// fewer than 2^31: lane 0's ball the lowest, all fewer than N above it, the loads inside the arrays.
-  static bool of(Uint32Vec ball, std::size_t balls, NearBalls& near) noexcept {
+  HWY_INLINE static bool of(Uint32Vec ball, std::size_t balls, NearBalls& near) noexcept {
     const Doubles d;
     const std::uint32_t lowest = hn::GetLane(ball);
     if (std::size_t{lowest} + hn::Lanes(d) > balls) return false;
@@ -85,14 +85,14 @@ class NearBalls {
     return true;
   }
   /// The x, y and z of the lanes' balls in a plain x, y, z array.
-  Xyz xyz(const double* xyz) const noexcept {
+  HWY_INLINE Xyz xyz(const double* xyz) const noexcept {
     const Doubles d;
     DoubleVec x, y, z;
     hn::LoadInterleaved3(d, xyz + 3 * first_, x, y, z);
     return {hn::TableLookupLanes(x, offset_), hn::TableLookupLanes(y, offset_), hn::TableLookupLanes(z, offset_)};
   }
   /// The lanes' balls' values in a per-ball array.
-  DoubleVec value(const double* per_ball) const noexcept {
+  HWY_INLINE DoubleVec value(const double* per_ball) const noexcept {
     return hn::TableLookupLanes(hn::LoadU(Doubles(), per_ball + first_), offset_);
   }
 
@@ -103,7 +103,7 @@ class NearBalls {
 
 /// The mask's lanes as bits (bit k: lane k).
 template <class D>
-unsigned mask_bits(D d, hn::Mask<D> mask) noexcept {
+HWY_INLINE unsigned mask_bits(D d, hn::Mask<D> mask) noexcept {
   std::uint8_t bits[8] = {};
   hn::StoreMaskBits(d, mask, bits);
   return bits[0];
@@ -113,7 +113,7 @@ unsigned mask_bits(D d, hn::Mask<D> mask) noexcept {
 /// sum. (Highway's emulated target, for x86-64 without SSSE3, keeps vectors as arrays; it has no
 /// fused operations to keep apart.)
 template <class V>
-V rounded(V v) noexcept {
+HWY_INLINE V rounded(V v) noexcept {
 #if HWY_TARGET != HWY_EMU128
   asm("" : "+x"(v.raw));
 #endif
@@ -124,7 +124,7 @@ V rounded(V v) noexcept {
 /// loops' Vec3::squaredNorm() rounds it with AVX-512). The pair filter's rest of fewer than N
 /// entries takes it on one lane, so that every entry rounds alike whatever Eigen does.
 template <class V>
-V squared_distance(V dx, V dy, V dz) noexcept {
+HWY_INLINE V squared_distance(V dx, V dy, V dz) noexcept {
   return hn::MulAdd(dz, dz, hn::Add(rounded(hn::Mul(dx, dx)), rounded(hn::Mul(dy, dy))));
 }
 
@@ -145,7 +145,7 @@ inline constexpr auto kCompressOrder = [] {
 /// The lanes of `value` selected by `keep` (bit k: lane k), in order, stored at `to` with the
 /// other lanes after them (N values written: the ones past the kept lanes are overwritten later).
 template <class D>
-void compress_to(D d, hn::TFromD<D>* to, unsigned keep, hn::Vec<D> value) noexcept {
+HWY_INLINE void compress_to(D d, hn::TFromD<D>* to, unsigned keep, hn::Vec<D> value) noexcept {
   const hn::RebindToUnsigned<D> du;
   const hn::RebindToSigned<D> di;
   using Unsigned = hn::TFromD<decltype(du)>;
