@@ -110,8 +110,8 @@ HWY_INLINE unsigned mask_bits(D d, hn::Mask<D> mask) noexcept {
 }
 
 /// v as it is, but opaque to the compiler: a product passed through it is not fused into a later
-/// sum. (Highway's emulated target, for x86-64 without SSSE3, keeps vectors as arrays; it has no
-/// fused operations to keep apart.)
+/// sum. (Highway's emulated 128-bit target, where a build asks for it, keeps vectors as arrays; it
+/// has no fused operations to keep apart.)
 template <class V>
 HWY_INLINE V rounded(V v) noexcept {
 #if HWY_TARGET != HWY_EMU128

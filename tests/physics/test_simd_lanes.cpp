@@ -120,8 +120,10 @@ TEST_CASE("NearBalls takes lanes within N balls above lane 0's and gives their v
   NearBalls near;
   std::vector<std::uint32_t> ball(N, 1);
   SECTION("a lane N balls above lane 0's does not qualify") {
-    ball[N - 1] = static_cast<std::uint32_t>(1 + N);
-    REQUIRE_FALSE(NearBalls::of(indices(ball), balls, near));
+    if (N > 1) {  // one lane is lane 0 itself
+      ball[N - 1] = static_cast<std::uint32_t>(1 + N);
+      REQUIRE_FALSE(NearBalls::of(indices(ball), balls, near));
+    }
   }
   SECTION("a lane below lane 0's does not qualify") {
     if (N > 1) {
