@@ -31,7 +31,7 @@ HWY_INLINE hn::Vec<Int64s> component_index(Uint32Vec index, int c) noexcept {
 
 /// Item index[k] of a plain x, y, z array (component c of item i at [3 i + c]) for the N lanes.
 /// With four or eight lanes: a masked load of each item's three components (never past the array)
-/// and a transpose by even and odd lanes, the same values as three gathers at less than half their
+/// and a transpose (four: by 128-bit halves; eight: by even and odd lanes), the same values as three gathers at less than half their
 /// cost; with fewer, gathers.
 template <class D = Doubles>  // a template, so that the branch for the other lane counts is not compiled
 HWY_INLINE Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
@@ -49,9 +49,15 @@ HWY_INLINE Xyz xyz_of(const double* xyz, Uint32Vec index) noexcept {
       if constexpr (n == 8) quarter[q] = Combine(d, at(2 * q + 1), at(2 * q));
       else quarter[q] = at(q);
     }
-    const DoubleVec xz01 = ConcatEven(d, quarter[1], quarter[0]), xz23 = ConcatEven(d, quarter[3], quarter[2]);
-    const DoubleVec y01 = ConcatOdd(d, quarter[1], quarter[0]), y23 = ConcatOdd(d, quarter[3], quarter[2]);
-    return {ConcatEven(d, xz23, xz01), ConcatEven(d, y23, y01), ConcatOdd(d, xz23, xz01)};
+    if constexpr (n == 4) {  // within 128-bit halves first: x0 x1 | z0 z1 and y0 y1 | 0 0, then the halves
+      const DoubleVec xz01 = InterleaveLower(d, quarter[0], quarter[1]), xz23 = InterleaveLower(d, quarter[2], quarter[3]);
+      const DoubleVec y01 = InterleaveUpper(d, quarter[0], quarter[1]), y23 = InterleaveUpper(d, quarter[2], quarter[3]);
+      return {ConcatLowerLower(d, xz23, xz01), ConcatLowerLower(d, y23, y01), ConcatUpperUpper(d, xz23, xz01)};
+    } else {  // x0 z0 x1 z1 | x2 z2 x3 z3 and y0 0 y1 0 | y2 0 y3 0, then their even and odd lanes
+      const DoubleVec xz01 = ConcatEven(d, quarter[1], quarter[0]), xz23 = ConcatEven(d, quarter[3], quarter[2]);
+      const DoubleVec y01 = ConcatOdd(d, quarter[1], quarter[0]), y23 = ConcatOdd(d, quarter[3], quarter[2]);
+      return {ConcatEven(d, xz23, xz01), ConcatEven(d, y23, y01), ConcatOdd(d, xz23, xz01)};
+    }
   } else {
     return {hn::GatherIndex(d, xyz, component_index(index, 0)), hn::GatherIndex(d, xyz, component_index(index, 1)),
             hn::GatherIndex(d, xyz, component_index(index, 2))};
