@@ -6,155 +6,97 @@
 #include <omp.h>
 
 #include "physics/engine_state.hpp"
-#include "physics/flat_components.hpp"
-#include "physics/four_lanes.hpp"
+#include "physics/flat_lanes.hpp"
 #include "physics/plain_balls.hpp"
-
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
 
 namespace pressdem {
 
-/// kick_drift_and_measure() of balls begin .. end - 1; Built: the list's reference positions exist.
+namespace {
+
+/// The lane-wise sums of drift_balls.
+template <class D>
+struct DriftSums {
+  hn::Vec<D> height, probe, moved2, speed2;
+  explicit DriftSums(D d) noexcept : height(hn::Zero(d)), probe(height), moved2(height), speed2(height) {}
+};
+
+/// The per-loop constants of drift_lanes for the lanes of D.
+template <class D>
+struct DriftLanes {
+  lanes::Spreader<D> spread;
+  lanes::ComponentSorter<D> sort;
+  lanes::Flat<D> gravity;
+  explicit DriftLanes(const double g[3]) noexcept : gravity(lanes::repeat(g, D())) {}
+};
+
+/// kick_drift_and_measure() of balls i .. i + Lanes(d) - 1 on their components as they lie
+/// (physics/flat_lanes.hpp); the same code for every lane count (the block's N at a time, then its
+/// rest one at a time), so every ball rounds alike. Built: the list's reference positions exist.
+template <bool Move, bool Built, class D>
+void drift_lanes(D d, const EngineState& engine, const PlainBalls& b, const double* reference, std::size_t i,
+                 const DriftLanes<D>& c, DriftSums<D>& s) noexcept {
+  using V = hn::Vec<D>;
+  const double dt = engine.config.dt;
+  const V zero = hn::Zero(d);
+  const std::size_t c0 = 3 * i;
+  lanes::Flat<D> x = lanes::load_flat(b.position + c0, d);
+  if constexpr (Move) {
+    const V half_dt = hn::Set(d, 0.5 * dt);
+    const lanes::Flat<D> half_dt_inv_mass = c.spread(hn::Mul(half_dt, hn::LoadU(d, b.inv_mass + i)));
+    const lanes::Flat<D> half_dt_inv_inertia = c.spread(hn::Mul(half_dt, hn::LoadU(d, b.inv_inertia + i)));
+    const lanes::Flat<D> f = lanes::load_flat(b.force + c0, d), t = lanes::load_flat(b.torque + c0, d);
+    lanes::Flat<D> v = lanes::load_flat(b.velocity + c0, d), w = lanes::load_flat(b.omega + c0, d);
+    for (int p = 0; p < 3; ++p) {
+      v.part[p] = hn::MulAdd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
+      w.part[p] = hn::MulAdd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
+      x.part[p] = hn::MulAdd(hn::Set(d, dt), v.part[p], x.part[p]);
+    }
+    lanes::store_flat(b.velocity + c0, v, d);
+    lanes::store_flat(b.omega + c0, w, d);
+    lanes::store_flat(b.position + c0, x, d);
+    const V u2 = lanes::fused_squared_norm(c.sort.component(v, 0), c.sort.component(v, 1), c.sort.component(v, 2));
+    s.speed2 = lanes::keep_larger(s.speed2, u2);
+  }
+  const lanes::Flat<D> none{{zero, zero, zero}};
+  lanes::store_flat(b.force + c0, none, d);
+  lanes::store_flat(b.torque + c0, none, d);
+  const lanes::Flat<D> m = c.spread(hn::LoadU(d, b.mass + i));
+  for (int p = 0; p < 3; ++p) {
+    s.height = hn::MulAdd(hn::Mul(m.part[p], c.gravity.part[p]), x.part[p], s.height);
+    s.probe = hn::Add(s.probe, x.part[p]);
+  }
+  if constexpr (Built) {
+    const lanes::Flat<D> ref = lanes::load_flat(reference + c0, d);
+    lanes::Flat<D> moved;
+    for (int p = 0; p < 3; ++p) moved.part[p] = hn::Sub(x.part[p], ref.part[p]);
+    const V d2 = lanes::fused_squared_norm(c.sort.component(moved, 0), c.sort.component(moved, 1), c.sort.component(moved, 2));
+    s.moved2 = lanes::keep_larger(s.moved2, d2);  // as std::max: a NaN d2 is passed over
+  }
+}
+
+/// kick_drift_and_measure() of balls begin .. end - 1: N at a time, the rest (fewer than N) one at
+/// a time, with the same drift_lanes; the sums are taken lane-wise and so round differently from
+/// ball to ball sums.
 template <bool Move, bool Built>
 void drift_balls(EngineState& engine, std::size_t begin, std::size_t end, PositionSums& sums) {
-  const double dt = engine.config.dt;
-  const double half_dt = 0.5 * dt;
-  const double g[3] = {engine.config.gravity.x(), engine.config.gravity.y(), engine.config.gravity.z()};
-  const auto [position, velocity, omega, force, torque, mass, inv_mass, inv_inertia] = plain_balls(engine.particles);
+  const PlainBalls b = plain_balls(engine.particles);
   const double* const reference = Built ? engine.neighbours.reference_position.front().data() : nullptr;
-  double potential = 0, probe = 0, moved2 = 0, speed2 = 0;
-  std::size_t first = begin;  // of the balls the plain loop below takes
-#if defined(__AVX512F__)
-  // Eight balls at a time on their components as they lie (flat_components.hpp): the same per-ball
-  // arithmetic as the loop below; the sums are taken lane-wise and so round differently.
-  {
-    const flat::Triple gravity = flat::repeat(g);
-    __m512d height8 = _mm512_setzero_pd(), probe8 = _mm512_setzero_pd(), moved8 = _mm512_setzero_pd();
-    __m512d speed8 = _mm512_setzero_pd();
-    for (; first + 8 <= end; first += 8) {
-      const std::size_t i = first;
-      const std::size_t c0 = 3 * i;
-      flat::Triple x = flat::load(position + c0);
-      if constexpr (Move) {
-        const flat::Triple half_dt_inv_mass = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_mass + i)));
-        const flat::Triple half_dt_inv_inertia = flat::spread(_mm512_mul_pd(_mm512_set1_pd(half_dt), _mm512_loadu_pd(inv_inertia + i)));
-        const flat::Triple f = flat::load(force + c0), t = flat::load(torque + c0);
-        flat::Triple v = flat::load(velocity + c0), w = flat::load(omega + c0);
-        for (int p = 0; p < 3; ++p) {
-          v.part[p] = _mm512_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
-          w.part[p] = _mm512_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
-          x.part[p] = _mm512_fmadd_pd(_mm512_set1_pd(dt), v.part[p], x.part[p]);
-        }
-        flat::store(velocity + c0, v);
-        flat::store(omega + c0, w);
-        flat::store(position + c0, x);
-        const flat::Triple vc = flat::by_component(v);
-        const __m512d u2 = _mm512_fmadd_pd(vc.part[2], vc.part[2],
-                                           _mm512_fmadd_pd(vc.part[1], vc.part[1], _mm512_mul_pd(vc.part[0], vc.part[0])));
-        speed8 = _mm512_maskz_max_pd(0xff, u2, speed8);
-      }
-      const flat::Triple zero{{_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}};
-      flat::store(force + c0, zero);
-      flat::store(torque + c0, zero);
-      const flat::Triple m = flat::spread(_mm512_loadu_pd(mass + i));
-      for (int p = 0; p < 3; ++p) {
-        height8 = _mm512_fmadd_pd(_mm512_mul_pd(m.part[p], gravity.part[p]), x.part[p], height8);
-        probe8 = _mm512_add_pd(probe8, x.part[p]);
-      }
-      if constexpr (Built) {
-        const flat::Triple ref = flat::load(reference + c0);
-        flat::Triple d;
-        for (int p = 0; p < 3; ++p) d.part[p] = _mm512_sub_pd(x.part[p], ref.part[p]);
-        const flat::Triple dc = flat::by_component(d);
-        const __m512d d2 = _mm512_fmadd_pd(dc.part[2], dc.part[2],
-                                           _mm512_fmadd_pd(dc.part[1], dc.part[1], _mm512_mul_pd(dc.part[0], dc.part[0])));
-        moved8 = _mm512_maskz_max_pd(0xff, d2, moved8);  // as std::max: a NaN d2 is passed over
-      }
-    }
-    potential = -flat::sum(height8);
-    probe = flat::sum(probe8);
-    moved2 = flat::largest(moved8);
-    speed2 = flat::largest(speed8);
-  }
-#elif defined(__AVX2__) && !defined(__AVX512F__)
-  // Four balls at a time on their components as they lie (four_lanes.hpp), as above.
-  {
-    const four::Flat gravity = four::repeat(g);
-    __m256d height4 = _mm256_setzero_pd(), probe4 = _mm256_setzero_pd(), moved4 = _mm256_setzero_pd();
-    __m256d speed4 = _mm256_setzero_pd();
-    for (; first + 4 <= end; first += 4) {
-      const std::size_t i = first;
-      const std::size_t c0 = 3 * i;
-      four::Flat x = four::load(position + c0);
-      if constexpr (Move) {
-        const four::Flat half_dt_inv_mass = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_mass + i)));
-        const four::Flat half_dt_inv_inertia = four::spread(_mm256_mul_pd(_mm256_set1_pd(half_dt), _mm256_loadu_pd(inv_inertia + i)));
-        const four::Flat f = four::load(force + c0), t = four::load(torque + c0);
-        four::Flat v = four::load(velocity + c0), w = four::load(omega + c0);
-        for (int p = 0; p < 3; ++p) {
-          v.part[p] = _mm256_fmadd_pd(half_dt_inv_mass.part[p], f.part[p], v.part[p]);
-          w.part[p] = _mm256_fmadd_pd(half_dt_inv_inertia.part[p], t.part[p], w.part[p]);
-          x.part[p] = _mm256_fmadd_pd(_mm256_set1_pd(dt), v.part[p], x.part[p]);
-        }
-        four::store(velocity + c0, v);
-        four::store(omega + c0, w);
-        four::store(position + c0, x);
-        const four::Xyz vc = four::by_component(v);
-        const __m256d u2 = _mm256_fmadd_pd(vc.z, vc.z, _mm256_fmadd_pd(vc.y, vc.y, _mm256_mul_pd(vc.x, vc.x)));
-        speed4 = _mm256_blendv_pd(speed4, u2, _mm256_cmp_pd(u2, speed4, _CMP_GT_OQ));
-      }
-      const four::Flat zero{{_mm256_setzero_pd(), _mm256_setzero_pd(), _mm256_setzero_pd()}};
-      four::store(force + c0, zero);
-      four::store(torque + c0, zero);
-      const four::Flat m = four::spread(_mm256_loadu_pd(mass + i));
-      for (int p = 0; p < 3; ++p) {
-        height4 = _mm256_fmadd_pd(_mm256_mul_pd(m.part[p], gravity.part[p]), x.part[p], height4);
-        probe4 = _mm256_add_pd(probe4, x.part[p]);
-      }
-      if constexpr (Built) {
-        const four::Flat ref = four::load(reference + c0);
-        four::Flat d;
-        for (int p = 0; p < 3; ++p) d.part[p] = _mm256_sub_pd(x.part[p], ref.part[p]);
-        const four::Xyz dc = four::by_component(d);
-        const __m256d d2 = _mm256_fmadd_pd(dc.z, dc.z, _mm256_fmadd_pd(dc.y, dc.y, _mm256_mul_pd(dc.x, dc.x)));
-        // As std::max(moved, d2): a NaN d2 is passed over (the comparison is false).
-        moved4 = _mm256_blendv_pd(moved4, d2, _mm256_cmp_pd(d2, moved4, _CMP_GT_OQ));
-      }
-    }
-    potential = -four::sum(height4);
-    probe = four::sum(probe4);
-    moved2 = four::largest(moved4);
-    speed2 = four::largest(speed4);
-  }
-#endif
-#pragma omp simd reduction(+ : potential, probe) reduction(max : moved2, speed2)
-  for (std::size_t i = first; i < end; ++i) {
-    double x[3], height = 0, sum = 0, d2 = 0, u2 = 0;
-    for (int c = 0; c < 3; ++c) {
-      x[c] = position[3 * i + c];
-      if constexpr (Move) {
-        const double v = velocity[3 * i + c] + half_dt * inv_mass[i] * force[3 * i + c];
-        omega[3 * i + c] += half_dt * inv_inertia[i] * torque[3 * i + c];
-        velocity[3 * i + c] = v;
-        u2 += v * v;
-        x[c] += dt * v;
-        position[3 * i + c] = x[c];
-      }
-      force[3 * i + c] = 0.0;
-      torque[3 * i + c] = 0.0;
-      height += g[c] * x[c];
-      sum += x[c];
-      if constexpr (Built) d2 += (x[c] - reference[3 * i + c]) * (x[c] - reference[3 * i + c]);
-    }
-    potential -= mass[i] * height;
-    probe += sum;
-    moved2 = std::max(moved2, d2);
-    speed2 = std::max(speed2, u2);
-  }
-  sums = {potential, probe, moved2, speed2};
+  const double g[3] = {engine.config.gravity.x(), engine.config.gravity.y(), engine.config.gravity.z()};
+  const lanes::Doubles d;
+  const hn::CappedTag<double, 1> d1;
+  const DriftLanes<lanes::Doubles> constants(g);
+  const DriftLanes<hn::CappedTag<double, 1>> constants1(g);
+  DriftSums<lanes::Doubles> s(d);
+  DriftSums<hn::CappedTag<double, 1>> s1(d1);
+  std::size_t i = begin;
+  for (; i + hn::Lanes(d) <= end; i += hn::Lanes(d)) drift_lanes<Move, Built>(d, engine, b, reference, i, constants, s);
+  for (; i < end; ++i) drift_lanes<Move, Built>(d1, engine, b, reference, i, constants1, s1);
+  sums = {-(lanes::sum_of_lanes(s.height) + hn::GetLane(s1.height)), lanes::sum_of_lanes(s.probe) + hn::GetLane(s1.probe),
+          std::max(lanes::largest_of_lanes(s.moved2), lanes::largest_of_lanes(s1.moved2, d1)),
+          std::max(lanes::largest_of_lanes(s.speed2), lanes::largest_of_lanes(s1.speed2, d1))};
 }
+
+}  // namespace
 
 template <bool Move>
 void kick_drift_and_measure(EngineState& engine) {
