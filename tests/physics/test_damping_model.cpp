@@ -51,7 +51,7 @@ std::string falling_scene(const std::string& model) {
                       "particles:\n";
   for (int k = 0; k < 11; ++k)
     scene += "  - ball:\n      position: [" + std::to_string(0.01 * k) + ", 0, 1]\n      radius: 0.004\n";
-  return scene + "time:\n  dt: 0.0001220703125\n  steps: 64\n";
+  return scene + "time:\n  dt: 0.000030517578125\n  steps: 256\n";
 }
 
 }  // namespace
@@ -61,10 +61,10 @@ TEST_CASE("a damping model registered outside the engine runs in the finish kern
   const Scene scene = parse_scene(falling_scene("test_halving"), "falling.yaml");
   CHECK(scene.config.damping.name == "test_halving");
   Simulation sim(scene.config, scene.particles, scene.walls);
-  sim.run(64);
-  // Half of gravity's pull is damped away: v = -g / 2 t after 64 steps of 2^-13 s (velocity
+  sim.run(256);
+  // Half of gravity's pull is damped away: v = -g / 2 t after 256 steps of 2^-15 s (velocity
   // Verlet is exact for a constant force), the same in every ball.
-  const double t = 64 * 0.0001220703125;
+  const double t = 256 * 0.000030517578125;
   const ParticleStore& p = sim.particles();
   for (std::size_t k = 0; k < p.size(); ++k) {
     CAPTURE(k);
@@ -73,7 +73,7 @@ TEST_CASE("a damping model registered outside the engine runs in the finish kern
   }
   // The damping force -m g / 2 does work -m g / 2 * (g / 4) t^2 on each ball (a loss, > 0 in the
   // ledger), the fall's gravity work m g (g / 4) t^2: half of it, to the ledger's time-centring of
-  // the damping work over the steps (1.4e-4 relative here, so 1e-3).
+  // the damping work over the steps (O(1 / steps) relative, 2e-4 or less here, so 1e-3).
   CHECK(sim.ledger().damping > 0.0);
   CHECK(sim.ledger().damping == Approx(0.5 * sim.ledger().gravity_work).epsilon(1e-3));
 }
