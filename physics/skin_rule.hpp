@@ -8,8 +8,8 @@ namespace pressdem {
 /// The rule: a fifth of the smallest ball's diameter (0.4 of its radius); 1 mm without balls. The
 /// list is rebuilt when a ball has moved half the skin, so a larger skin rebuilds less often but
 /// holds more pairs. Measured (docs/performance.md, "The skin"): 0.4 r is within 3 % of the fastest
-/// skin of the consolidated presses (2 mm: best 0.5 r; 7 mm: best 0.6 r) and of the dense bed (best
-/// 0.2 r); 0.2 r was 9 % slower on the 2 mm press.
+/// skin of the consolidated presses (2 mm: as fast as the best, 0.5 r; 7 mm: best 0.6 r) and of the
+/// dense bed (best 0.2 r); 0.2 r was 9 % slower on the 2 mm press.
 inline double chosen_skin(double configured, double min_radius) {
   if (configured > 0.0) return configured;
   return min_radius > 0.0 ? 0.4 * min_radius : 1e-3;
