@@ -4,6 +4,8 @@
 /// checkpoint (io/checkpoint.hpp) in a cache folder beside the benchmark executables. A cached
 /// state is used only if the checkpoint reader accepts it for this scene text and this engine's
 /// format; otherwise it is computed again (minutes for the 2 mm press) and rewritten.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,14 @@
 #include "io/checkpoint.hpp"
 
 namespace pressdem::bench {
+
+/// The cache folder: states/ beside the running benchmark executable (build/bench/states/).
+inline std::string states_folder() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "states";
+  return (std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path() / "states").string();
+}
 
 /// The cache file of `scene` consolidated for `seconds`, in `folder`.
 inline std::string consolidated_state_path(const std::string& folder, const Scene& scene, double seconds) {

@@ -8,7 +8,6 @@
 /// position, m), diameter (the largest ball's, m: the input's damping uses it), dt (s), skin (m, the one
 /// the engine uses for the scene), name (the scene's), balls, step and time (s). Contact histories are not carried over (LIGGGHTS builds
 /// its own), so the peer's first steps re-form the shear springs.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,13 +25,6 @@
 using namespace pressdem;
 
 namespace {
-
-std::string executable_folder() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
-}
 
 /// The first wall whose shape is Kind, or -1.
 template <class Kind>
@@ -56,7 +48,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string out = argv[3];
-  const RunState state = bench::consolidated_state(scene, seconds, executable_folder() + "/states");
+  const RunState state = bench::consolidated_state(scene, seconds, bench::states_folder());
   const SimulationState& s = state.simulation;
   std::filesystem::create_directories(out);
 

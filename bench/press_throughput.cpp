@@ -12,13 +12,11 @@
 /// of that critical ratio instead of the scene's damping (the states stay those of the scene as
 /// written), for the cost against skin and of each damping model (docs/performance.md).
 #include <omp.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -30,14 +28,6 @@ namespace {
 
 using namespace pressdem;
 using pressdem::bench::PressRig;
-
-/// The folder of this executable (the cache of consolidated states lives beside it).
-std::string executable_folder() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  return std::filesystem::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string();
-}
 
 /// List entries whose pair touched in the last step.
 double touching_entries(const Simulation& sim) {
@@ -154,7 +144,7 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   if (consolidated_s > 0.0) {
-    const RunState consolidated = bench::consolidated_state(scene, consolidated_s, executable_folder() + "/states");
+    const RunState consolidated = bench::consolidated_state(scene, consolidated_s, bench::states_folder());
     time_state(changed(scene, skin, viscous), "consolidated", consolidated, steps, repeats, threads);
   }
   scene = changed(scene, skin, viscous);

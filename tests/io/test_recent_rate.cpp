@@ -21,8 +21,7 @@ TEST_CASE("the recent rate is the last window's, not the run's average", "[unit]
   CHECK(r.steps_per_second() == Approx((20.0 * 1000 + 10.0 * 250) / 30.0).epsilon(1e-12));
   for (int k = 0; k < 100; ++k) r.add(step += 125, t += 0.5);
   CHECK(r.steps_per_second() == Approx(250.0).epsilon(1e-12));
-  // The average since the start (what the ETA used): 75000 steps in 120 s = 625 steps/s.
-  CHECK(static_cast<double>(step) / t == Approx(625.0).epsilon(1e-12));
+  // The average since the start, which the ETA used before, would be 75000 steps / 120 s = 625.
 }
 
 TEST_CASE("samples sparser than the window: the rate of the last interval", "[unit][progress]") {
