@@ -13,6 +13,7 @@
 /// written), for the cost against skin and of each damping model (docs/performance.md).
 #include <omp.h>
 
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
