@@ -95,6 +95,19 @@ void print_derived(const pressdem::Scene& s) {
               sizes.count, sizes.mean, sizes.std, sizes.min, sizes.max, sizes.sauter);
   std::printf("  total mass         %.6g kg\n", mass);
   std::printf("  walls              %zu\n", s.walls.size());
+  if (s.config.materials.used()) {  // per material: its balls; per wall: its material
+    std::vector<std::size_t> balls(s.materials.size(), 0);
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      ++balls[s.particles.holds(pressdem::OptionalField::material) ? s.particles.material[i] : 0];
+    std::printf("  materials         ");
+    for (std::size_t m = 0; m < s.materials.size(); ++m)
+      std::printf(" %s (%zu %s)%s", s.materials[m].name.c_str(), balls[m], balls[m] == 1 ? "ball" : "balls",
+                  m + 1 < s.materials.size() ? "," : "\n");
+    for (std::size_t w = 0; w < s.walls.size(); ++w)
+      if (s.wall_material[w] >= 0)
+        std::printf("  wall material      %s: %s\n", s.walls[w].name.c_str(),
+                    s.materials[static_cast<std::size_t>(s.wall_material[w])].name.c_str());
+  }
   for (const pressdem::ServoSettings& servo : s.servos) {
     std::printf("  servo              %s holds %.6g Pa ", s.walls[servo.wall].name.c_str(), servo.target_pressure);
     if (servo.start_time > 0.0)

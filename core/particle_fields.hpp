@@ -65,6 +65,8 @@ inline constexpr auto kParticleFields = std::make_tuple(
                           OptionalField::insertion_time},
     ParticleField<WallExtraHistory>{&ParticleStore::wall_extra_history, "wall_extra_history", "-", kStateField,
                                     OptionalField::wall_extra_history},
+    ParticleField<std::uint32_t>{&ParticleStore::material, "material", "1", kStateField | kSnapshotted,
+                                 OptionalField::material},
     ParticleField<std::uint32_t>{&ParticleStore::index_of_id, "index_of_id", "1", kCounted});
 
 /// Calls f(field) for each field of the manifest, in manifest order.

@@ -30,6 +30,7 @@ using WallExtraHistory = std::array<std::array<double, kMaxExtraHistory>, kWallS
 namespace OptionalField {
 inline constexpr std::uint32_t insertion_time = 1u;  ///< balls inserted while the scene runs
 inline constexpr std::uint32_t wall_extra_history = 2u;  ///< a contact law with extra history (kExtraHistory > 0)
+inline constexpr std::uint32_t material = 4u;  ///< a scene with several materials (physics/material_table.hpp)
 }  // namespace OptionalField
 
 /// index_of_id of an id whose ball was removed.
@@ -53,6 +54,7 @@ class ParticleStore {
   LargeArray<WallHistory> wall_history;
   LargeArray<double> insertion_time;      ///< optional (OptionalField::insertion_time): time of insertion (s)
   LargeArray<WallExtraHistory> wall_extra_history;  ///< optional (OptionalField::wall_extra_history)
+  LargeArray<std::uint32_t> material;     ///< optional (OptionalField::material): the ball's material, 0 = the scene's `material`
   LargeArray<std::uint32_t> index_of_id;  ///< per id below next_id: its storage slot, kNoSlot once removed
   std::uint32_t next_id = 0;              ///< the id the next added ball gets
   std::uint32_t optional_fields = 0;      ///< OptionalField bits of the optional fields held

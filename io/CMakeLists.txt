@@ -11,6 +11,7 @@ add_library(pressdem_io STATIC
   scene_ball_files.cpp
   scene_calibration.cpp
   scene_material_file.cpp
+  scene_materials.cpp
   calibration_figures.cpp
   scene_measurements.cpp
   flow_summary.cpp

@@ -71,7 +71,8 @@ constexpr std::size_t item_bytes() {
 }
 
 /// Optional fields this build knows (OptionalField bits).
-constexpr std::uint32_t kKnownOptionalFields = OptionalField::insertion_time | OptionalField::wall_extra_history;
+constexpr std::uint32_t kKnownOptionalFields =
+    OptionalField::insertion_time | OptionalField::wall_extra_history | OptionalField::material;
 
 /// Reads the fields of a checkpoint whose checksum matched. Every count is checked against the
 /// bytes left and, where the scene fixes it, against the scene before anything is allocated.

@@ -15,8 +15,19 @@
 #include "physics/servo_controller.hpp"
 #include "physics/wall_start.hpp"
 #include "physics/simulation_config.hpp"
+#include "physics/size_distribution.hpp"
 
 namespace pressdem {
+
+/// One ball material: the scene's `material` (index 0, "default") or one of `materials`.
+struct Material {
+  std::string name;                      ///< "default" for the scene's `material`
+  double density = 0.0;                  ///< kg/m^3
+  std::optional<SizeDistribution> size;  ///< its size or its file's: for `size: material`
+  ContactParameters pair;                ///< its ball-ball parameters, as the only material of a scene
+  ContactParameters wall;                ///< its ball-wall parameters (wall_* keys), against a wall without a material
+  HertzMaterial elastic;                 ///< E, nu, e (hertz_mindlin only)
+};
 
 struct OutputSettings {
   std::string directory;               ///< results folder; default results/<scene name>
@@ -69,6 +80,8 @@ struct Scene {
   std::vector<std::string> fill_reports;  ///< one line per fill block: count and solid fraction
   bool has_sweep = false;           ///< the file declares a sweep (see io/sweep.hpp)
   std::optional<FlowSettings> flow; ///< a continuous press: feed and outlets (io/scene_flow.cpp)
+  std::vector<Material> materials;  ///< [0]: `material`, then `materials` in file order
+  std::vector<int> wall_material;   ///< per wall: its `material` (index), -1: the balls' wall_* values
 };
 
 /// Largest scene file read (bytes): 1 MiB, far above any scene of configs/ (under 5 KiB each).

@@ -50,8 +50,10 @@ std::string vector_text(const Vec3& x) {
 
 }  // namespace
 
-void read_ball_file_block(YamlMap& item, const std::string& kind, const Material& mat, Scene& scene) {
+std::uint32_t read_ball_file_block(YamlMap& item, const std::string& kind, Scene& scene) {
   YamlMap f = item.map(kind);
+  const std::uint32_t material = material_of(f, scene);
+  const Material& mat = scene.materials[material];
   const std::string named = f.text("path");
   if (named.empty()) f.fail("path", "''", "the path of a file to read");
   const std::filesystem::path given(named);
@@ -97,6 +99,7 @@ void read_ball_file_block(YamlMap& item, const std::string& kind, const Material
     f.fail("path", found.str(), expected.str());
   }
   scene.fill_reports.push_back(kind + ": " + std::to_string(rows.size()) + " balls from " + rows.source);
+  return material;
 }
 
 }  // namespace pressdem

@@ -94,7 +94,7 @@ std::string count_text(const char* what, double n) {
 
 }  // namespace
 
-void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
+void read_particles(YamlMap& top, Scene& scene) {
   ParticleStore& store = scene.particles;
   const YAML::Node list = top.node("particles");
   if (!list.IsDefined() || list.IsNull()) return;
@@ -107,8 +107,11 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
     block_start.push_back(store.size());
     const std::string prefix = "particles[" + std::to_string(k) + "]";
     YamlMap item(list[k], prefix, top.file());
+    std::uint32_t material = 0;  // the block's material (index in scene.materials)
     if (item.has("lattice")) {
       YamlMap l = item.map("lattice");
+      material = material_of(l, scene);
+      const Material& mat = scene.materials[material];
       const Vec3 origin = l.vec3("origin");
       const std::vector<double> counts = l.numbers("counts", std::nullopt, Range::positive());
       if (counts.size() != 3 || std::floor(counts[0]) != counts[0] || std::floor(counts[1]) != counts[1] ||
@@ -129,6 +132,8 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
             store.add(origin + spacing * Vec3(ix, iy, iz), velocity, sampler ? 0.5 * sampler->draw() : radius, mat.density);
     } else if (item.has("ball")) {
       YamlMap b = item.map("ball");
+      material = material_of(b, scene);
+      const Material& mat = scene.materials[material];
       const Vec3 x = b.vec3("position");
       const double radius = b.number("radius", std::nullopt, Range::positive());
       const Vec3 v = b.vec3("velocity", Vec3::Zero());
@@ -137,6 +142,8 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       store.add(x, v, radius, mat.density, w);
     } else if (item.has("structured_fill")) {
       YamlMap f = item.map("structured_fill");
+      material = material_of(f, scene);
+      const Material& mat = scene.materials[material];
       StructuredFill fill;
       fill.region = read_region(f);
       fill.sizes = read_ball_sizes(f, fill.radius, &mat);
@@ -169,6 +176,8 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       scene.fill_reports.push_back(describe_fill("structured (circle/helix) fill", rep));
     } else if (item.has("random_fill")) {
       YamlMap f = item.map("random_fill");
+      material = material_of(f, scene);
+      const Material& mat = scene.materials[material];
       RandomFill fill;
       fill.region = read_region(f);
       fill.sizes = read_ball_sizes(f, fill.radius, &mat);
@@ -202,12 +211,16 @@ void read_particles(YamlMap& top, const Material& mat, Scene& scene) {
       if (fill.count > 0 && rep.placed < fill.count)
         scene.fill_reports.back() += " (fewer than the " + std::to_string(fill.count) + " asked for: no room found)";
     } else if (item.has("from_file") || item.has("from_results")) {
-      read_ball_file_block(item, item.has("from_file") ? "from_file" : "from_results", mat, scene);
+      material = read_ball_file_block(item, item.has("from_file") ? "from_file" : "from_results", scene);
     } else {
       item.fail("lattice", describe_node(list[k]),
                 "a block with one of lattice, ball, structured_fill, random_fill, from_file, from_results");
     }
     item.finish();
+    if (material != 0) {  // the block's balls hold their material (the others keep 0, the default)
+      store.enable(OptionalField::material);
+      std::fill(store.material.begin() + static_cast<std::ptrdiff_t>(block_start.back()), store.material.end(), material);
+    }
   }
   check_distinct_positions(list, block_start, top.file(), store);
 }

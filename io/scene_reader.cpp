@@ -72,6 +72,7 @@ void read_rolling_resistance(YamlMap& m, SimulationConfig& c) {
            "none with contact_law " + std::string(c.contact_model.name) + " (rolling resistance is built for the "
            "built-in laws)");
   c.contact_model = *with_torque;
+  c.rolling_resistance = rolling;
   c.particle_contact.rolling_friction = m.number("rolling_friction", std::nullopt, Range::non_negative());
   c.wall_contact.rolling_friction =
       m.number("wall_rolling_friction", c.particle_contact.rolling_friction, Range::non_negative());
@@ -120,6 +121,8 @@ void read_unloading_stiffness(YamlMap& m, SimulationConfig& c) {
         m.number("wall_plastic_overlap_limit", c.particle_contact.plastic_overlap_limit, fraction);
 }
 
+}  // namespace
+
 void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
   mat.density = m.number("density", std::nullopt, Range::positive());
   c.contact_model = *find_contact_model(m.choice("contact_law", contact_model_names(), "linear"));
@@ -138,6 +141,8 @@ void read_material(YamlMap m, SimulationConfig& c, Material& mat) {
   read_rolling_resistance(m, c);
   m.finish();
 }
+
+namespace {
 
 void read_damping(YamlMap m, SimulationConfig& c) {
   const bool hertz = c.contact_model.name == HertzMindlinLaw::kName;
@@ -218,7 +223,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   YamlMap top(root, "", file);
   scene.name = top.text("name", std::filesystem::path(file).stem().string());
   check_name(top, scene.name, !top.has("name"));
-  Material mat;
+  Material mat;  // the scene's own, scene.materials[0] once read
   if (!top.has("material")) top.fail("material", "nothing (the key is required)", "a map with density and stiffness");
   const YAML::Node material = material_keys(
       top.node("material"), file,
@@ -230,6 +235,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
       mat);
   read_material(YamlMap(material, "material", file), scene.config, mat);
   read_damping(top.map("damping"), scene.config);
+  scene.materials.push_back(std::move(mat));
+  read_named_materials(top, scene);
   scene.config.gravity = top.vec3("gravity", Vec3(0.0, -9.81, 0.0));
   read_walls(top, scene);
 
@@ -245,7 +252,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
                                                                                       : GuardAction::warn;
   g.finish();
 
-  read_particles(top, mat, scene);
+  read_particles(top, scene);
   const YAML::Node& lookup = root;  // const: a lookup must not add keys to the scene
   const YAML::Node flow_node = lookup["flow"];
   // (a missing key gives an invalid node, of which only IsDefined() may be asked)
@@ -264,17 +271,19 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     double largest = 0.0;
     const std::optional<SizeDistribution> d = read_ball_sizes(sizes, largest);
     const YAML::Node density = feed["density"];
-    const double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0) : mat.density;
+    const double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0) : scene.materials[0].density;
     if (rho > 0.0 && std::isfinite(rho)) {
       bounding.add(Vec3::Zero(), Vec3::Zero(), d ? 0.5 * d->smallest() : largest, rho);
       bounding.add(Vec3::Zero(), Vec3::Zero(), largest, rho);
     }
   }
+  const double smallest =
+      bounding.size() > 0 ? *std::min_element(bounding.radius.begin(), bounding.radius.end()) : 1.0;  // m
   if (scene.config.contact_model.name == HertzMindlinLaw::kName && bounding.size() > 0) {
-    const double smallest = *std::min_element(bounding.radius.begin(), bounding.radius.end());
     set_reference_stiffness(scene.config.particle_contact, smallest, true);
     set_reference_stiffness(scene.config.wall_contact, smallest, false);
   }
+  build_material_table(scene, bounding, smallest);
   scene.dt_critical = scene_critical_dt(scene.config, bounding, scene.walls.size());
   scene.dt_single_contact = scene_single_contact_dt(scene.config, bounding, scene.walls.size());
   YamlMap t = top.map("time");
@@ -324,7 +333,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   t.finish();
 
   if (top.has("measurements")) read_measurements(top.map("measurements"), scene);
-  if (top.has("flow")) read_flow(top.map("flow"), mat, scene);
+  if (top.has("flow")) read_flow(top.map("flow"), scene.materials[0], scene);
   if (scene.flow && scene.flow->feed && scene.config.skin == 0.0) {
     // The skin the engine would choose from the smallest ball, fed ones included.
     const FeedSettings& feed = *scene.flow->feed;

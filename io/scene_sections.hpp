@@ -10,12 +10,6 @@
 
 namespace pressdem {
 
-/// Material of the balls (walls share the contact law unless overridden).
-struct Material {
-  double density = 0.0;                  ///< kg/m^3
-  std::optional<SizeDistribution> size;  ///< material.size or the material file's: for `size: material`
-};
-
 /// The material map to read: the scene's own map, edited in place (its `size` taken into mat.size
 /// and removed), with material.from's file below it: that file is read (relative to the scene file's folder,
 /// a regular file of at most 64 KiB), checked alone by check_material (errors name the file and
@@ -24,6 +18,23 @@ struct Material {
 /// contact_law other than the file's.
 YAML::Node material_keys(YAML::Node scene_material, const std::string& scene_file,
                          const std::function<void(YamlMap)>& check_material, Material& mat);
+
+/// The keys of a material map (`material`, or one of `materials`, after material_keys) into c
+/// (its law, parameters and elastic constants) and mat (density, size).
+void read_material(YamlMap m, SimulationConfig& c, Material& mat);
+/// materials: the named materials besides the scene's `material` (scene.materials[0], "default"),
+/// each read as `material` is (its `from` file too) under the scene's contact law and rolling
+/// resistance, after the damping block (io/scene_materials.cpp).
+void read_named_materials(YamlMap& top, Scene& scene);
+/// The material a particle block or wall names with its `material` key (default: 0, the scene's
+/// `material`): its index in scene.materials, or a SceneError naming the key, the value and the
+/// materials there are.
+std::uint32_t material_of(YamlMap& block, const Scene& scene);
+/// The contact parameters of every pair of materials (physics/material_table.hpp) once the balls
+/// are read (balls: the scene's and a feed's; reference_radius: the smallest one's, m), where the
+/// scene has more than one material or a wall with a material; the law with material pairs, and
+/// the envelope the limits read (over the materials of `balls`).
+void build_material_table(Scene& scene, const ParticleStore& balls, double reference_radius);
 
 /// walls: list of plane, casing, shaft, cover and worm walls with their motion and servo blocks.
 void read_walls(YamlMap& top, Scene& scene);
@@ -36,10 +47,10 @@ void check_worm_room(YamlMap& top, Scene& scene);
 /// non-null with a size, else a SceneError).
 std::optional<SizeDistribution> read_ball_sizes(YamlMap& block, double& radius, const Material* material = nullptr);
 /// particles: from_file (CSV) and from_results (a results.h5 snapshot) blocks: the balls of the
-/// file, each checked against the walls and the balls before it.
-void read_ball_file_block(YamlMap& item, const std::string& kind, const Material& material, Scene& scene);
+/// file, each checked against the walls and the balls before it; returns the block's material.
+std::uint32_t read_ball_file_block(YamlMap& item, const std::string& kind, Scene& scene);
 /// particles: lattice blocks, single balls, structured (circle/helix) and random fills.
-void read_particles(YamlMap& top, const Material& material, Scene& scene);
+void read_particles(YamlMap& top, Scene& scene);
 /// measurements: windows, axial bins, covers, casing, heat, helicoid sectors, summary interval.
 void read_measurements(YamlMap m, Scene& scene);
 

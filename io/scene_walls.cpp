@@ -238,6 +238,7 @@ void read_walls(YamlMap& top, Scene& scene) {
       wall.motion.velocity = Vec3::Zero();
       scene.wall_starts.push_back(start);
     }
+    scene.wall_material.push_back(w.has("material") ? static_cast<int>(material_of(w, scene)) : -1);
     w.finish();
     scene.walls.push_back(std::move(wall));
   }

@@ -5,6 +5,7 @@ add_library(pressdem_physics STATIC
   ball_outlet.cpp
   contact_history.cpp
   contact_model_registry.cpp
+  material_pair_models.cpp
   damping_model_registry.cpp
   fill.cpp
   helicoid_sectors.cpp

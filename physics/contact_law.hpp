@@ -95,6 +95,9 @@ struct LinearContactLaw : ContactParameters {
   static constexpr bool kRollingTorque = false;
   /// That torque is the EPSD rolling spring and damper (EpsdRolling), not the constant torque.
   static constexpr bool kRollingSpring = false;
+  /// The loops take each contact's parameters from the scene's MaterialTable (MaterialPairs,
+  /// physics/material_table.hpp), not from the one set the law is built from.
+  static constexpr bool kMaterialPairs = false;
   /// Doubles of history per contact beyond the shear (ContactLane::h0 .. h2, at most
   /// kMaxExtraHistory), which the neighbour list and the wall slots carry for the law only where it
   /// keeps some (ARCHITECTURE.md §2); bit c of kExtraHistoryOdd: component c changes sign with the

@@ -12,7 +12,7 @@ template <class Law>
 ContactModel contact_model_of() noexcept {
   static_assert(Law::kExtraHistory >= 0 && Law::kExtraHistory <= kMaxExtraHistory);
   return {Law::kName, &pair_contacts_of_region_as<Law>, &wall_contacts_of_block_as<Law>, Law::kExtraHistory,
-          Law::kExtraHistoryOdd};
+          Law::kExtraHistoryOdd, Law::kMaterialPairs};
 }
 
 }  // namespace pressdem

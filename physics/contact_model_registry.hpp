@@ -22,6 +22,7 @@ struct ContactModel {
   void (*wall_block)(EngineState& engine, std::size_t block) = nullptr;    ///< wall_contacts_of_block_as<Law>
   int extra_history = 0;           ///< Law::kExtraHistory: doubles of history per contact beyond the shear
   unsigned extra_history_odd = 0;  ///< Law::kExtraHistoryOdd, a bit per component
+  bool material_pairs = false;     ///< Law::kMaterialPairs: the loops read the scene's MaterialTable
 };
 
 /// The default law, `linear` (LinearContactLaw).
@@ -31,6 +32,10 @@ const ContactModel* find_contact_model(std::string_view name) noexcept;
 /// A built-in law of that name with the rolling resistance `rolling` (physics/rolling_resistance.hpp;
 /// none: find_contact_model(name)), or nullptr. The model keeps the law's name.
 const ContactModel* find_contact_model(std::string_view name, RollingResistance rolling) noexcept;
+/// A built-in law of that name with the rolling resistance `rolling` whose loops read each
+/// contact's parameters from the scene's MaterialTable (MaterialPairs, physics/material_table.hpp;
+/// a scene with several materials), or nullptr. The model keeps the law's name.
+const ContactModel* find_material_pairs_model(std::string_view name, RollingResistance rolling) noexcept;
 /// The registered laws' names, in registration order (the built-in ones first).
 std::vector<std::string> contact_model_names();
 /// Adds a law to the registry (tests and extensions; before any scene names it, not while a

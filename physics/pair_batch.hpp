@@ -26,6 +26,7 @@ struct alignas(kThreadScratchAlignment) PairBatch {
   std::array<std::uint32_t, kSize> row;      ///< list row (particle i) of each lane
   std::array<std::uint32_t, kSize> partner;  ///< its partner (particle j)
   std::array<std::uint32_t, kSize> entry;    ///< list entry of each lane
+  std::array<std::uint32_t, kSize> kind;     ///< its material pair (MaterialTable::pair_kind), Law::kMaterialPairs only
 
   // Inputs: entry .. rj from the pair filter, the rest from complete().
   Lanes dx, dy, dz;                        ///< x_i - x_j (m)
@@ -138,11 +139,14 @@ struct alignas(kThreadScratchAlignment) PairBatch {
   /// the distance and its inverse; the geometry and the history's projection (Law::project_motion);
   /// the history's rescaling (Law::history_rescale); the forces (Law::spring_forces). Every value
   /// rounds as in one loop. A law with extra history (Law::kExtraHistory > 0) reads and writes it
-  /// in `extra`, lane by lane, with the work it dissipated.
+  /// in `extra`, lane by lane, with the work it dissipated. A law with material pairs
+  /// (Law::kMaterialPairs) takes lane k's parameters from table[kind[k]] instead.
   template <bool ViscousLaw, class Law = LinearContactLaw>
   void evaluate(const ContactParameters& parameters, double dt,
-                [[maybe_unused]] ExtraLanesOf<Law, kSize>* __restrict__ extra = nullptr) noexcept {
-    const Law law{parameters};  // a local law cannot alias the lanes: the loops vectorise
+                [[maybe_unused]] ExtraLanesOf<Law, kSize>* __restrict__ extra = nullptr,
+                [[maybe_unused]] const ContactParameters* __restrict__ table = nullptr) noexcept {
+    const Law uniform{parameters};  // a local law cannot alias the lanes: the loops vectorise
+    const Law& law = uniform;       // the first stages read no parameter
     for (int k = 0; k < count; ++k) {
       distance[k] = std::sqrt(dx[k] * dx[k] + dy[k] * dy[k] + dz[k] * dz[k]);
       inverse_distance[k] = 1.0 / distance[k];
@@ -189,6 +193,13 @@ struct alignas(kThreadScratchAlignment) PairBatch {
       sz[k] *= rescale;
     }
     for (int k = 0; k < count; ++k) {
+      [[maybe_unused]] Law paired;
+      const Law* lane_law = &uniform;
+      if constexpr (Law::kMaterialPairs) {
+        paired = Law{table[kind[k]]};
+        lane_law = &paired;
+      }
+      const Law& law = *lane_law;
       const double ux = nx[k], uy = ny[k], uz = nz[k], ai = arm_i[k], aj = arm_j[k];
       ContactLane c{ux, uy, uz, depth[k], vx[k], vy[k], vz[k], meff[k], sx[k], sy[k], sz[k]};
       c.effective_radius = ri[k] * rj[k] / (ri[k] + rj[k]);  // read by Hertz laws only

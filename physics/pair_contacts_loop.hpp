@@ -158,6 +158,8 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
   constexpr int kExtra = Law::kExtraHistory;  // the law's history beyond the shear, per entry
   [[maybe_unused]] ExtraLanesOf<Law, PairBatch::kSize> extra_lanes;
   [[maybe_unused]] double* const extra = engine.neighbours.extra.data();
+  const MaterialTable& materials = engine.config.materials;  // read by a law with material pairs only
+  [[maybe_unused]] const std::uint32_t* const material = engine.particles.material.data();
 
   // Batch after batch of the region's touching entries, in list order.
   const std::uint32_t first = engine.neighbours.row_offset[engine.split.region_start[r]];
@@ -196,7 +198,9 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
           extra_lanes.rolling_inertia[k] = about_i * about_j / (about_i + about_j);
         }
       }
-    batch.evaluate<Viscous, Law>(parameters, dt, &extra_lanes);
+    if constexpr (Law::kMaterialPairs)
+      for (int k = 0; k < lanes; ++k) batch.kind[k] = materials.pair_kind(material[batch.row[k]], material[batch.partner[k]]);
+    batch.evaluate<Viscous, Law>(parameters, dt, &extra_lanes, materials.pair.data());
     s.spring += batch.stored_sum;
     s.slip += batch.slip_sum;
     if constexpr (kExtra > 0)

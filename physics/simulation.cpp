@@ -56,10 +56,33 @@ double scene_rayleigh_dt(const SimulationConfig& config, const ParticleStore& pa
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const double r = particles.radius[i];
     const double density = particles.mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-    dt = std::min(dt, rayleigh_time_step(r, density, config.ball_material.young_modulus,
-                                         config.ball_material.poisson_ratio));
+    const bool own = config.materials.used() && particles.holds(OptionalField::material);
+    const HertzMaterial& e = own ? config.materials.elastic[particles.material[i]] : config.ball_material;
+    dt = std::min(dt, rayleigh_time_step(r, density, e.young_modulus, e.poisson_ratio));
   }
   return dt;
+}
+
+/// A table of several materials: every ball holds a material of it (the field enabled, 0 where
+/// a ball came without one) and the table has a column per wall; std::invalid_argument otherwise.
+void check_materials(EngineState& engine) {
+  const MaterialTable& table = engine.config.materials;
+  if (table.used() != engine.config.contact_model.material_pairs)
+    throw std::invalid_argument(table.used() ? "a material table needs a contact model with material pairs "
+                                               "(find_material_pairs_model)"
+                                             : "a contact model with material pairs needs a material table");
+  if (!table.used()) return;
+  const auto n = static_cast<std::size_t>(table.ball_materials);
+  if (table.pair.size() != n * n || table.wall.size() != n * engine.walls.size() ||
+      table.walls != static_cast<int>(engine.walls.size()))
+    throw std::invalid_argument("the material table has " + std::to_string(table.pair.size()) + " pair and " +
+                                std::to_string(table.wall.size()) + " wall entries, expected " +
+                                std::to_string(n * n) + " and " + std::to_string(n * engine.walls.size()));
+  engine.particles.enable(OptionalField::material);
+  for (std::uint32_t m : engine.particles.material)
+    if (m >= n)
+      throw std::invalid_argument("a ball has material " + std::to_string(m) + ", expected one of the table's " +
+                                  std::to_string(n));
 }
 
 bool hertz_law(const SimulationConfig& config) { return config.contact_model.name == HertzMindlinLaw::kName; }
@@ -103,7 +126,10 @@ Simulation::Simulation(SimulationConfig config, ParticleStore particles, std::ve
   if (engine.config.damping != DampingModel::viscous) {
     engine.config.particle_contact.viscous_ratio = 0.0;
     engine.config.wall_contact.viscous_ratio = 0.0;
+    for (auto* table : {&engine.config.materials.pair, &engine.config.materials.wall})
+      for (ContactParameters& p : *table) p.viscous_ratio = 0.0;
   }
+  check_materials(engine);
   engine.wall_loads.resize(engine.walls.size());
 }
 

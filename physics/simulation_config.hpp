@@ -6,6 +6,7 @@
 #include "physics/damping.hpp"
 #include "physics/guards.hpp"
 #include "physics/hertz_mindlin_law.hpp"
+#include "physics/material_table.hpp"
 
 namespace pressdem {
 
@@ -13,6 +14,11 @@ struct SimulationConfig {
   ContactModel contact_model = linear_contact_model();  ///< the contact law, for pairs and walls
   ContactParameters particle_contact;          ///< ball-ball parameters of the law
   ContactParameters wall_contact;              ///< ball-wall parameters of the law
+  /// Several materials: every pair's parameters, read by the loops (the law wrapped in
+  /// MaterialPairs); particle_contact and wall_contact then hold the stiffest pairs' stiffnesses
+  /// and largest damping ratios (stiffest_of), which the step limits, guards and servo read.
+  MaterialTable materials;
+  RollingResistance rolling_resistance = RollingResistance::none;  ///< the model contact_model has (physics/rolling_resistance.hpp)
   HertzMaterial ball_material;                 ///< the balls' elastic constants (hertz_mindlin: its Rayleigh step)
   DampingModel damping = DampingModel::local;  ///< the damping model (physics/damping.hpp)
   double local_damping = 0.14;                 ///< alpha of the local model (-), 0 <= alpha < 1

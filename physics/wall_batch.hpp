@@ -23,6 +23,7 @@ struct alignas(kThreadScratchAlignment) WallBatch {
   std::array<std::int32_t, kSize> wall;   ///< its wall
   std::array<std::int32_t, kSize> slot;   ///< its wall history slot, -1: none free (the shear is dropped)
   std::array<std::int32_t, kSize> feature;///< the wall's face (SurfacePoint::feature)
+  std::array<std::uint32_t, kSize> kind;  ///< its material pair (MaterialTable::wall_kind), Law::kMaterialPairs only
 
   // Inputs, appended lane by lane (ContactLane's meaning and units).
   Lanes nx, ny, nz;        ///< unit normal, from the wall towards the ball
@@ -65,11 +66,20 @@ struct alignas(kThreadScratchAlignment) WallBatch {
   /// Evaluates every lane with the contact law Law (physics/contact_law.hpp) built from parameters:
   /// its split_motion() then its spring_forces(), and the rolling torque where Law has one. ViscousLaw must be parameters.viscous_ratio > 0.
   /// A law with extra history (Law::kExtraHistory > 0) reads and writes it in `extra`, lane by lane.
+  /// A law with material pairs (Law::kMaterialPairs) takes lane k's parameters from table[kind[k]].
   template <bool ViscousLaw, class Law = LinearContactLaw>
   void evaluate(const ContactParameters& parameters, double dt,
-                [[maybe_unused]] ExtraLanesOf<Law, kSize>* __restrict__ extra = nullptr) noexcept {
-    const Law law{parameters};  // a local law cannot alias the lanes: the loop vectorises
+                [[maybe_unused]] ExtraLanesOf<Law, kSize>* __restrict__ extra = nullptr,
+                [[maybe_unused]] const ContactParameters* __restrict__ table = nullptr) noexcept {
+    const Law uniform{parameters};  // a local law cannot alias the lanes: the loop vectorises
     for (int k = 0; k < count; ++k) {
+      [[maybe_unused]] Law paired;
+      const Law* lane_law = &uniform;
+      if constexpr (Law::kMaterialPairs) {
+        paired = Law{table[kind[k]]};
+        lane_law = &paired;
+      }
+      const Law& law = *lane_law;
       ContactLane c{nx[k], ny[k], nz[k], overlap[k], vx[k], vy[k], vz[k], mass[k], sx[k], sy[k], sz[k]};
       c.effective_radius = arm[k] + 0.5 * overlap[k];  // the ball's radius (arm = r - delta/2), Hertz laws only
       law.split_motion(c);

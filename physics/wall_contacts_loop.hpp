@@ -36,8 +36,9 @@ void wall_contacts_of_block_as(EngineState& engine, std::size_t b) {
   // Books the batch's contacts in the order they were found: onto the balls (whose force the kick
   // left at zero), the walls' loads and the block's sums.
   auto book = [&] {
-    if (viscous_law) batch.evaluate<true, Law>(parameters, dt, &extra_lanes);
-    else batch.evaluate<false, Law>(parameters, dt, &extra_lanes);
+    const ContactParameters* const table = engine.config.materials.wall.data();  // Law::kMaterialPairs only
+    if (viscous_law) batch.evaluate<true, Law>(parameters, dt, &extra_lanes, table);
+    else batch.evaluate<false, Law>(parameters, dt, &extra_lanes, table);
     for (int k = 0; k < batch.count; ++k) {
       const std::uint32_t i = batch.ball[k];
       const int w = batch.wall[k];
@@ -132,6 +133,8 @@ void wall_contacts_of_block_as(EngineState& engine, std::size_t b) {
                      slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity);
         if constexpr (kExtra > 0)  // a contact without a slot starts afresh every step, as its shear
           for (int c = 0; c < kExtra; ++c) extra_lanes.history[c][batch.count - 1] = slot >= 0 ? wall_extra[i][slot][c] : 0.0;
+        if constexpr (Law::kMaterialPairs)
+          batch.kind[batch.count - 1] = engine.config.materials.wall_kind(p.material[i], w);
         if constexpr (Law::kRollingTorque)  // walls turn about +z
           batch.set_spin(batch.count - 1, p.omega[i] - Vec3(0.0, 0.0, pose.angular_velocity));
         if constexpr (Law::kRollingSpring)  // I_r: the ball's inertia about the contact point, I + m r^2

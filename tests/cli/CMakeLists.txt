@@ -42,6 +42,8 @@ foreach(scene tiny_press tiny_box tiny_continuous)
   pressdem_regression_test(regression_restart_${scene}_1thread test_restart.py ARGS --scene ${scene}.yaml --threads 1)
   pressdem_regression_test(regression_restart_${scene}_2threads test_restart.py ARGS --scene ${scene}.yaml --threads 2)
 endforeach()
+# Materials per ball and per wall: check's lines, the snapshots' material, a restart keeps it.
+pressdem_regression_test(regression_materials test_materials.py)
 # 1 and 2 threads give the same trajectory and results.
 pressdem_regression_test(regression_thread_count test_threads.py)
 

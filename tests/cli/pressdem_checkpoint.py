@@ -17,6 +17,7 @@ LEDGER_DOUBLES = 9      # physics/energy_ledger.hpp EnergyLedger
 SERVO_DOUBLES = 3       # physics/servo_controller.hpp ServoState
 OPTIONAL_INSERTION_TIME = 1  # core/particle_store.hpp OptionalField::insertion_time
 OPTIONAL_WALL_EXTRA_HISTORY = 2  # core/particle_store.hpp OptionalField::wall_extra_history
+OPTIONAL_MATERIAL = 4  # core/particle_store.hpp OptionalField::material
 MAX_EXTRA_HISTORY = 4   # core/particle_store.hpp kMaxExtraHistory
 LEDGER_NAMES = ["kinetic_translation", "kinetic_rotation", "spring", "gravity_work", "wall_work", "slip",
                 "damping", "initial_mechanical", "scale"]
@@ -132,6 +133,9 @@ def read(path):
         c["wall_extra_history"] = r.array("<f8", WALL_SLOTS * MAX_EXTRA_HISTORY).reshape(-1, WALL_SLOTS,
                                                                                           MAX_EXTRA_HISTORY)
         offsets["wall_extra_history"] = r.last
+    if c["optional_fields"] & OPTIONAL_MATERIAL:  # a scene with several materials: uint32 per ball
+        c["material"] = r.array("<u4")
+        offsets["material"] = r.last
     n = r.count()
     offsets["pair_history"] = (r.pos, n * PAIR_RECORD.itemsize)
     c["pair_history"] = np.frombuffer(r.take(n * PAIR_RECORD.itemsize), dtype=PAIR_RECORD).copy()

@@ -92,3 +92,8 @@ set_tests_properties(unit_scene_calibration PROPERTIES ENVIRONMENT "PRESSDEM_IO_
 
 pressdem_add_test(io_calibration_run SOURCES test_calibration_run.cpp LABELS io LIBS pressdem_io)
 set_tests_properties(io_calibration_run PROPERTIES ENVIRONMENT "PRESSDEM_IO_TEST_DIR=${PRESSDEM_IO_TEST_OUT}")
+
+pressdem_add_test(unit_scene_materials
+  SOURCES test_scene_materials.cpp
+  LABELS unit
+  LIBS pressdem_io)

@@ -137,8 +137,9 @@ TEST_CASE("a checkpoint keeps the next id, the gaps of removed ids and the optio
   ParticleStore& p = state.simulation.particles;
   const std::uint32_t removed[] = {1};
   p.remove(removed);
-  p.enable(OptionalField::insertion_time);
+  p.enable(OptionalField::insertion_time | OptionalField::material);
   for (std::size_t i = 0; i < p.size(); ++i) p.insertion_time[i] = 0.5 + i;
+  for (std::size_t i = 0; i < p.size(); ++i) p.material[i] = static_cast<std::uint32_t>(i % 3);
   state.simulation.region_start = {0, 2, 4};
   write_checkpoint(path, state);
   CheckpointShape shape = sample_shape();
@@ -146,19 +147,20 @@ TEST_CASE("a checkpoint keeps the next id, the gaps of removed ids and the optio
   const RunState r = read_checkpoint(path, shape);
   const ParticleStore& q = r.simulation.particles;
   CHECK(q.next_id == kParticles);
-  CHECK(q.optional_fields == OptionalField::insertion_time);
+  CHECK(q.optional_fields == (OptionalField::insertion_time | OptionalField::material));
   REQUIRE(q.index_of_id.size() == kParticles);
   CHECK(q.index_of_id[1] == kNoSlot);
   for (std::size_t i = 0; i < q.size(); ++i) {
     CHECK(q.index_of_id[q.id[i]] == i);
     CHECK(q.insertion_time[i] == 0.5 + i);
+    CHECK(q.material[i] == i % 3);
   }
-  // An optional field this build does not know (bit 4 at byte 28: header, scene hash, next id).
+  // An optional field this build does not know (bit 8 at byte 28: header, scene hash, next id).
   std::string bytes = read_bytes(path);
-  bytes[28] = 5;
+  bytes[28] = 9;
   write_bytes(path, resealed(bytes));
   CHECK_THROWS_WITH(read_checkpoint(path, shape),
-                    path + ": checkpoint is inconsistent (optional fields 5 are not all known to this build)");
+                    path + ": checkpoint is inconsistent (optional fields 9 are not all known to this build)");
 }
 
 TEST_CASE("a contact law's extra history is written only where the scene has one, and must match it",

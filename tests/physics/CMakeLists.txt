@@ -192,3 +192,9 @@ pressdem_add_test(physics_calibration_measures
   SOURCES test_calibration_measures.cpp
   LABELS physics
   LIBS pressdem_physics)
+
+## Materials per ball and per wall: each pair's parameters in one run.
+pressdem_add_test(physics_material_pairs
+  SOURCES test_material_pairs.cpp
+  LABELS physics
+  LIBS pressdem_io)
