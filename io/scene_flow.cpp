@@ -82,7 +82,9 @@ FeedRegion read_region(YamlMap m, const Scene& scene, double radius) {
 FeedSettings read_feed(YamlMap m, const Material& material, const Scene& scene) {
   FeedSettings f;
   if (const std::optional<SizeDistribution> d = read_ball_sizes(m, f.radius)) f.sizes.emplace(*d);
-  f.density = m.number("density", material.density, Range::positive());
+  f.material = material_of(m, scene);
+  f.density = m.number("density", f.material != 0 ? scene.materials[f.material].density : material.density,
+                       Range::positive());
   f.velocity = m.vec3("velocity", Vec3::Zero());
   f.seed = static_cast<std::uint64_t>(m.integer("seed", 1, Range{0, kMaxInteger}));
   f.start_time = m.number("start", 0.0, Range::non_negative());

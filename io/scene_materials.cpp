@@ -137,8 +137,8 @@ void build_material_table(Scene& scene, const ParticleStore& balls, double refer
       t.wall[a * nw + w] = p;
     }
   }
-  // The envelope over the materials that balls have (balls: the scene's and a feed's, which are
-  // of the default one): a stiff wall material that no ball is made of must not shorten the step.
+  // The envelope over the materials that balls have (balls: the scene's and a feed's): a stiff
+  // wall material that no ball is made of must not shorten the step.
   std::vector<bool> present(n, !balls.holds(OptionalField::material) && n > 0);
   if (balls.holds(OptionalField::material))
     for (std::uint32_t m : balls.material) present[m] = true;

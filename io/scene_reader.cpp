@@ -271,11 +271,20 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     double largest = 0.0;
     const std::optional<SizeDistribution> d = read_ball_sizes(sizes, largest);
     const YAML::Node density = feed["density"];
-    const double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0) : scene.materials[0].density;
+    double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0) : scene.materials[0].density;
+    if (!density.IsDefined() && feed["material"].IsDefined() && feed["material"].IsScalar())
+      for (const Material& m : scene.materials)
+        if (m.name == feed["material"].Scalar()) rho = m.density;
     if (rho > 0.0 && std::isfinite(rho)) {
       bounding.add(Vec3::Zero(), Vec3::Zero(), d ? 0.5 * d->smallest() : largest, rho);
       bounding.add(Vec3::Zero(), Vec3::Zero(), largest, rho);
     }
+    const YAML::Node named = feed["material"];  // its balls' material, for the step limits
+    for (std::size_t k = 1; k < scene.materials.size(); ++k)
+      if (named.IsDefined() && named.IsScalar() && named.Scalar() == scene.materials[k].name && bounding.size() > 0) {
+        bounding.enable(OptionalField::material);
+        bounding.material[bounding.size() - 1] = bounding.material[bounding.size() - 2] = static_cast<std::uint32_t>(k);
+      }
   }
   const double smallest =
       bounding.size() > 0 ? *std::min_element(bounding.radius.begin(), bounding.radius.end()) : 1.0;  // m

@@ -94,7 +94,12 @@ void renew_ball_bounds(EngineState& engine) {
 namespace {
 
 /// Throws std::invalid_argument for a ball that cannot be inserted, before anything changed.
-void check_new_balls(std::span<const NewBall> balls) {
+void check_new_balls(const EngineState& engine, std::span<const NewBall> balls) {
+  const auto materials = static_cast<std::uint32_t>(std::max(engine.config.materials.ball_materials, 1));
+  for (const NewBall& b : balls)
+    if (b.material >= materials)
+      throw std::invalid_argument("cannot insert a ball of material " + std::to_string(b.material) + ": the scene has " +
+                                  std::to_string(materials));
   for (const NewBall& b : balls)
     if (!(b.radius > 0.0) || !std::isfinite(b.radius) || !(b.density > 0.0) || !std::isfinite(b.density) ||
         !b.position.allFinite() || !b.velocity.allFinite() || !b.omega.allFinite())
@@ -113,6 +118,7 @@ std::vector<std::uint32_t> add_balls(EngineState& engine, std::span<const NewBal
     ids.push_back(p.add(b.position, b.velocity, b.radius, b.density, b.omega));
     const std::size_t i = p.size() - 1;
     p.insertion_time[i] = engine.time;
+    if (p.holds(OptionalField::material)) p.material[i] = b.material;
     p.force[i] = p.mass[i] * engine.config.gravity;  // free flight until its first contacts
     const BallEnergy e = ball_energy(engine, i);
     engine.ledger.initial_mechanical += e.kinetic;
@@ -137,7 +143,7 @@ void take_balls(EngineState& engine, std::span<const std::uint32_t> ids) {
 }  // namespace
 
 std::vector<std::uint32_t> insert_balls(EngineState& engine, std::span<const NewBall> balls) {
-  check_new_balls(balls);
+  check_new_balls(engine, balls);
   ClearanceCarry carried = carry_clearance(engine);
   std::vector<std::uint32_t> ids = add_balls(engine, balls);
   after_ball_change(engine, false, carried);
@@ -152,7 +158,7 @@ void remove_balls(EngineState& engine, std::span<const std::uint32_t> ids) {
 
 std::vector<std::uint32_t> replace_balls(EngineState& engine, std::span<const std::uint32_t> leaving,
                                          std::span<const NewBall> arriving) {
-  check_new_balls(arriving);
+  check_new_balls(engine, arriving);
   if (leaving.empty() && arriving.empty()) return {};
   ClearanceCarry carried = carry_clearance(engine);
   take_balls(engine, leaving);

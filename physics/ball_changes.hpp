@@ -23,6 +23,7 @@ struct NewBall {
   Vec3 omega = Vec3::Zero();     ///< rad/s
   double radius = 0.0;           ///< m
   double density = 0.0;          ///< kg/m^3
+  std::uint32_t material = 0;    ///< its material (physics/material_table.hpp), 0 in a scene of one material
 };
 
 /// Appends the balls (their insertion_time is the engine's time; the store holds insertion_time

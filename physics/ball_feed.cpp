@@ -107,6 +107,7 @@ std::vector<NewBall> plan_feed(const FeedSettings& s, FeedState& state, const Pa
     b.velocity = s.velocity;
     b.radius = r;
     b.density = s.density;
+    b.material = s.material;
     out.push_back(b);
     near.x.push_back(x);
     near.r.push_back(r);

@@ -21,6 +21,7 @@ struct FeedSettings {
   double radius = 0.0035;          ///< m: of every ball, or the largest of `sizes`
   std::optional<DiameterSampler> sizes;  ///< a size distribution (its draws from FeedState::random), or none
   double density = 1000.0;         ///< kg/m^3
+  std::uint32_t material = 0;      ///< of the new balls (physics/material_table.hpp)
   Vec3 velocity = Vec3::Zero();    ///< initial velocity of the new balls (m/s)
   double mass_rate = 0.0;          ///< starve-fed: kg/s (> 0), else 0
   double solid_fraction = 0.0;     ///< flood-fed: ball volume / free_volume to keep (-), else 0

@@ -1,13 +1,18 @@
 /// The `materials` block and the `material` key of particle blocks and walls (docs/scenes.md
 /// "Materials"): the pair rules of physics/material_table.hpp in the scene's table, the envelope the
 /// step limits read, the balls' materials and densities, and the refusals naming key and value.
+#include <fstream>
+#include <iterator>
+#include <span>
 #include <string>
 
 #include <catch2/catch.hpp>
 
 #include "io/scene.hpp"
 #include "io/yaml_map.hpp"
+#include "physics/ball_changes.hpp"
 #include "physics/hertz_mindlin_law.hpp"
+#include "physics/simulation.hpp"
 
 using namespace pressdem;
 
@@ -155,4 +160,38 @@ TEST_CASE("material names and keys are checked, naming the key, the value and wh
   CHECK(error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: 5e7, poisson_ratio: 0.3, "
                                         "restitution: 0.5, frictio: 0.3}\n"))
             .find("materials.hull.frictio: unknown key (did you mean 'friction'?)") != std::string::npos);
+}
+
+TEST_CASE("a feed names its balls' material: their density, the envelope, the inserted balls' field",
+          "[unit][scene][materials]") {
+  std::ifstream in("configs/tiny_continuous.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(!text.empty());  // ctest runs in the repository root
+  auto insert_after = [&](const std::string& anchor, const std::string& lines) {
+    const std::size_t at = text.find(anchor);
+    REQUIRE(at != std::string::npos);
+    text.insert(at + anchor.size(), lines);
+  };
+  insert_after("  friction: 0.1\n", "materials:\n  hull: {density: 300, normal_stiffness: 8000}\n");
+  insert_after("    solid_fraction: 0.5\n", "    material: hull\n");
+  const Scene s = parse_scene(text, "configs/tiny_continuous.yaml");
+  REQUIRE(s.flow);
+  REQUIRE(s.flow->feed);
+  CHECK(s.flow->feed->material == 1);
+  CHECK(s.flow->feed->density == 300);
+  CHECK(s.config.particle_contact.kn == 8000);  // hull-hull: fed balls count among the balls' materials
+
+  Simulation sim(s.config, s.particles, s.walls);
+  NewBall hull;
+  hull.position = Vec3(0.0, 0.022, 0.03);
+  hull.radius = 0.0035;
+  hull.density = 300;
+  hull.material = 1;
+  const std::vector<std::uint32_t> ids = sim.insert_balls(std::span<const NewBall>(&hull, 1));
+  const ParticleStore& p = sim.particles();
+  CHECK(p.material[p.index_of_id[ids[0]]] == 1);
+  CHECK(p.material[p.index_of_id[0]] == 0);
+  hull.material = 2;
+  CHECK_THROWS_WITH(sim.insert_balls(std::span<const NewBall>(&hull, 1)),
+                    "cannot insert a ball of material 2: the scene has 2");
 }
