@@ -19,7 +19,10 @@ add_test(NAME io_xdmf_minidom
 add_test(NAME io_plot_results
          COMMAND ${PRESSDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_results.py
                  ${CMAKE_SOURCE_DIR}/scripts/plot_results.py ${sample})
-set_tests_properties(io_xdmf_minidom io_plot_results PROPERTIES FIXTURES_REQUIRED io_sample_run LABELS io)
+add_test(NAME io_plot_regimes
+         COMMAND ${PRESSDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_plot_regimes.py
+                 ${CMAKE_SOURCE_DIR}/scripts/plot_regimes.py ${sample}/run ${PRESSDEM_IO_TEST_OUT}/plot_regimes)
+set_tests_properties(io_xdmf_minidom io_plot_results io_plot_regimes PROPERTIES FIXTURES_REQUIRED io_sample_run LABELS io)
 
 # ParaView is optional (not installed by scripts/setup.sh): where it is, both its XDMF readers must
 # see the sample run's three snapshots (io_sample_run writes 10, 20, 30 particles at 0, 0.1, 0.2 s).
