@@ -353,7 +353,8 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   if (scene.summary.from_steady && !scene.flow)
     throw SceneError(file + ": measurements.summary_from: found 'steady', expected a time (s): a steady state needs a "
                             "flow block (a continuous press)");
-  for (ServoSettings& servo : scene.servos) servo.stiffness = scene.config.wall_contact.kn;
+  // The servo's gain from the stiffest branch of a wall contact (a hysteretic law's k2): conservative.
+  for (ServoSettings& servo : scene.servos) servo.stiffness = loaded_stiffness(scene.config.wall_contact);
 
   YamlMap out = top.map("output");
   scene.output.directory = out.text("directory", "results/" + scene.name);

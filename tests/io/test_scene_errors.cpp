@@ -205,6 +205,15 @@ TEST_CASE("hysteretic law keys: k2 for balls and walls, dt_crit from k2", "[unit
   CHECK(estimate_memory(s).bytes_per_ball ==
         estimate_memory(parse_scene(kGoodScene, "good.yaml")).bytes_per_ball + sizeof(WallExtraHistory) + 7.0 * 8.0);
   CHECK(w.dt_critical == Approx(2.0 / std::sqrt(12000.0 / mass) / std::sqrt(12.0)).epsilon(1e-12));
+  // A servo's gain reads the stiffer branch, k2 (configs/tiny_press.yaml with the law; ctest runs in the root).
+  std::ifstream in("configs/tiny_press.yaml");
+  std::string press((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = press.find("  friction: 0.1\n");
+  REQUIRE(at != std::string::npos);
+  press.insert(at, "  contact_law: hysteretic_linear\n  unloading_stiffness: 8000\n");
+  const Scene servo = parse_scene(press, "configs/tiny_press.yaml");
+  REQUIRE(servo.servos.size() == 1);
+  CHECK(servo.servos[0].stiffness == 8000.0);
 }
 
 TEST_CASE("bad scenes throw SceneError naming file, line and key", "[unit][scene]") {
