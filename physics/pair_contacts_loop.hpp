@@ -173,8 +173,7 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
   // The list entries stream from memory once a scene outgrows the caches: their lines are asked
   // for kPrefetchEntries entries ahead of the pair filter, which the hardware's prefetchers alone
   // do not reach in time (ARCHITECTURE.md §10). Sixteen entries at a time: one line
-  // of partners and of rows, six of shears (and 2 kExtra of a law's extra history), and a quarter
-  // of a line of touching flags.
+  // of partners and of rows, six of shears, and a quarter of a line of touching flags.
   std::uint32_t fetched = first;  // the entries before it were asked for
   for (std::uint32_t e = first; e < end;) {
     batch.count = 0;
@@ -183,8 +182,6 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
       __builtin_prefetch(row + fetched);
       if ((fetched & 63) < 16) __builtin_prefetch(touching + fetched, 1);  // once per 64 entries' line
       for (int line = 0; line < 6; ++line) __builtin_prefetch(shear[fetched].data() + 8 * line, 1);  // 16 entries' 384 bytes
-      if constexpr (kExtra > 0)  // and their extra history, kExtra doubles each
-        for (int line = 0; line < 2 * kExtra; ++line) __builtin_prefetch(extra + std::size_t{kExtra} * fetched + 8 * line, 1);
     }
     e = take_touching<Viscous, kExtra>(engine, e, end, small, batch);
     const int lanes = batch.count;

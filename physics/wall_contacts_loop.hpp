@@ -95,10 +95,6 @@ void wall_contacts_of_block_as(EngineState& engine, std::size_t b) {
       const std::uint32_t next = engine.wall_contacts.balls[c + kAhead];
       const char* const slots = reinterpret_cast<const char*>(p.wall_history[next].data());
       for (std::size_t line = 0; line < sizeof(WallHistory); line += 64) __builtin_prefetch(slots + line);
-      if constexpr (kExtra > 0) {  // and the extra history beside them
-        const char* const extra_slots = reinterpret_cast<const char*>(wall_extra[next].data());
-        for (std::size_t line = 0; line < sizeof(WallExtraHistory); line += 64) __builtin_prefetch(extra_slots + line);
-      }
       __builtin_prefetch(p.position[next].data());
       __builtin_prefetch(p.velocity[next].data());
       __builtin_prefetch(p.omega[next].data());
