@@ -67,7 +67,7 @@ def main():
     parser.add_argument("--labels", nargs=2, default=["paper regime", "real press"])
     args = parser.parse_args()
     runs = [profiles(args.paper), profiles(args.real)]
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4))
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
     for run, label, marker in zip(runs, args.labels, ("o", "s")):
         cover_factor, cover_unit = plot_results.display_unit(np.array([run["cover"]]), "Pa")
         mean, std = run["casing"]
@@ -83,7 +83,7 @@ def main():
     for ax in (left, right):
         ax.set_xlabel("axial position of the bin centre (mm)")
         ax.grid(alpha=0.3)
-        ax.legend()
+        ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(f"plot_regimes.py: wrote {args.out}")
