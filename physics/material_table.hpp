@@ -38,6 +38,19 @@ struct MaterialPairs : Law {
   static constexpr bool kMaterialPairs = true;
 };
 
+/// The law of one lane of a batch: `uniform`, the scene's one law, or for a law with material pairs
+/// the law of that lane's pair kind, built from table[kind] into `paired` (the caller's storage).
+template <class Law>
+[[gnu::always_inline]] inline const Law& lane_law(const Law& uniform, [[maybe_unused]] const ContactParameters* table,
+                                                  [[maybe_unused]] std::uint32_t kind, [[maybe_unused]] Law& paired) noexcept {
+  if constexpr (Law::kMaterialPairs) {
+    paired = Law{table[kind]};
+    return paired;
+  } else {
+    return uniform;
+  }
+}
+
 /// Pair rule of two stiffnesses (N/m): the two springs in series, doubled, 2 ka kb / (ka + kb), so
 /// that two balls of one material keep its stiffness; 0 where either is 0.
 inline double paired_stiffness(double a, double b) noexcept { return a > 0.0 && b > 0.0 ? 2.0 * a * b / (a + b) : 0.0; }

@@ -13,6 +13,7 @@
 #include "physics/contact_law.hpp"
 #include "physics/extra_history_lanes.hpp"
 #include "physics/gather_lanes.hpp"
+#include "physics/material_table.hpp"
 #include "physics/rolling_resistance.hpp"
 
 namespace pressdem {
@@ -194,12 +195,7 @@ struct alignas(kThreadScratchAlignment) PairBatch {
     }
     for (int k = 0; k < count; ++k) {
       [[maybe_unused]] Law paired;
-      const Law* lane_law = &uniform;
-      if constexpr (Law::kMaterialPairs) {
-        paired = Law{table[kind[k]]};
-        lane_law = &paired;
-      }
-      const Law& law = *lane_law;
+      const Law& law = lane_law(uniform, table, kind[k], paired);
       const double ux = nx[k], uy = ny[k], uz = nz[k], ai = arm_i[k], aj = arm_j[k];
       ContactLane c{ux, uy, uz, depth[k], vx[k], vy[k], vz[k], meff[k], sx[k], sy[k], sz[k]};
       c.effective_radius = ri[k] * rj[k] / (ri[k] + rj[k]);  // read by Hertz laws only

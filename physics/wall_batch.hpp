@@ -9,6 +9,7 @@
 #include "core/thread_scratch.hpp"
 #include "physics/contact_law.hpp"
 #include "physics/extra_history_lanes.hpp"
+#include "physics/material_table.hpp"
 #include "physics/rolling_resistance.hpp"
 
 namespace pressdem {
@@ -74,12 +75,7 @@ struct alignas(kThreadScratchAlignment) WallBatch {
     const Law uniform{parameters};  // a local law cannot alias the lanes: the loop vectorises
     for (int k = 0; k < count; ++k) {
       [[maybe_unused]] Law paired;
-      const Law* lane_law = &uniform;
-      if constexpr (Law::kMaterialPairs) {
-        paired = Law{table[kind[k]]};
-        lane_law = &paired;
-      }
-      const Law& law = *lane_law;
+      const Law& law = lane_law(uniform, table, kind[k], paired);
       ContactLane c{nx[k], ny[k], nz[k], overlap[k], vx[k], vy[k], vz[k], mass[k], sx[k], sy[k], sz[k]};
       c.effective_radius = arm[k] + 0.5 * overlap[k];  // the ball's radius (arm = r - delta/2), Hertz laws only
       law.split_motion(c);

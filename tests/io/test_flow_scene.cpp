@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/scene.hpp"
+#include "scene_error_of.hpp"
 #include "io/yaml_map.hpp"
 
 using namespace pressdem;
@@ -40,15 +41,6 @@ std::string replaced(const std::string& from, const std::string& to) {
   const std::size_t at = s.find(from);
   REQUIRE(at != std::string::npos);
   return s.replace(at, from.size(), to);
-}
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "bad.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "(no SceneError thrown)";
 }
 
 }  // namespace
@@ -108,7 +100,7 @@ TEST_CASE("bad flow blocks are refused naming the key, the value and what was ex
   };
   for (const Bad& b : cases) {
     INFO(b.what);
-    const std::string message = error_of(b.text);
+    const std::string message = test::scene_error_of(b.text);
     INFO("message: " << message);
     CHECK(message.find(b.message) != std::string::npos);
   }
@@ -121,7 +113,7 @@ TEST_CASE("summary_from: steady needs a flow block", "[unit][scene][flow]") {
       "particles:\n  - ball: {position: [0, 0.02, 0.1], radius: 0.0035}\n"
       "time: {dt: 2.0e-5, steps: 100}\n"
       "measurements: {casing: casing, summary_from: steady}\n";
-  CHECK(error_of(text).find("measurements.summary_from: found 'steady', expected a time (s): a steady state needs a flow "
+  CHECK(test::scene_error_of(text).find("measurements.summary_from: found 'steady', expected a time (s): a steady state needs a flow "
                             "block (a continuous press)") != std::string::npos);
 }
 

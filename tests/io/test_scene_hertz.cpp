@@ -10,6 +10,7 @@
 
 #include "core/time_step.hpp"
 #include "io/scene.hpp"
+#include "scene_error_of.hpp"
 #include "io/yaml_map.hpp"
 #include "physics/hertz_mindlin_law.hpp"
 
@@ -40,15 +41,6 @@ const std::string kElastic =
     "  young_modulus: 1.0e8\n"
     "  poisson_ratio: 0.3\n"
     "  restitution: 0.5\n";
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "bad.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 }  // namespace
 
@@ -88,35 +80,35 @@ TEST_CASE("hertz_mindlin scene: an elastic material may use local damping", "[un
 }
 
 TEST_CASE("hertz_mindlin scene: bad values are refused naming the key and the value", "[unit][scene][hertz]") {
-  CHECK(error_of(hertz_scene("  young_modulus: 0\n  poisson_ratio: 0.3\n  restitution: 0.5\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  young_modulus: 0\n  poisson_ratio: 0.3\n  restitution: 0.5\n")) ==
         "bad.yaml:6: material.young_modulus: found '0', expected a number > 0");
-  CHECK(error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.5\n  restitution: 0.5\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.5\n  restitution: 0.5\n")) ==
         "bad.yaml:7: material.poisson_ratio: found '0.5', expected a number in (-1, 0.5)");
-  CHECK(error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: -1\n  restitution: 0.5\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: -1\n  restitution: 0.5\n")) ==
         "bad.yaml:7: material.poisson_ratio: found '-1', expected a number in (-1, 0.5)");
-  CHECK(error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.3\n  restitution: 0\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.3\n  restitution: 0\n")) ==
         "bad.yaml:8: material.restitution: found '0', expected a number in (0, 1]");
-  CHECK(error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.3\n  restitution: 1.2\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  young_modulus: 1e8\n  poisson_ratio: 0.3\n  restitution: 1.2\n")) ==
         "bad.yaml:8: material.restitution: found '1.2', expected a number in (0, 1]");
-  CHECK(error_of(hertz_scene(kElastic + "  wall_poisson_ratio: 0.7\n")) ==
+  CHECK(test::scene_error_of(hertz_scene(kElastic + "  wall_poisson_ratio: 0.7\n")) ==
         "bad.yaml:9: material.wall_poisson_ratio: found '0.7', expected a number in (-1, 0.5)");
 }
 
 TEST_CASE("hertz_mindlin scene: the keys it needs, and the ones it does not take", "[unit][scene][hertz]") {
-  CHECK(error_of(hertz_scene("  poisson_ratio: 0.3\n  restitution: 0.5\n")) ==
+  CHECK(test::scene_error_of(hertz_scene("  poisson_ratio: 0.3\n  restitution: 0.5\n")) ==
         "bad.yaml:3: material.young_modulus: found nothing (the key is required), expected a number > 0");
-  CHECK(error_of(hertz_scene(kElastic + "  normal_stiffness: 2000\n")) ==
+  CHECK(test::scene_error_of(hertz_scene(kElastic + "  normal_stiffness: 2000\n")) ==
         "bad.yaml:9: material.normal_stiffness: found '2000', expected no stiffness with contact_law hertz_mindlin "
         "(it derives its stiffness from young_modulus and poisson_ratio)");
-  CHECK(error_of(hertz_scene(kElastic, "  model: local\n")) ==
+  CHECK(test::scene_error_of(hertz_scene(kElastic, "  model: local\n")) ==
         "bad.yaml:10: damping.model: found 'local', expected viscous with contact_law hertz_mindlin and a restitution "
         "below 1 (the viscous model books the restitution dashpots' work), or material.restitution and "
         "wall_restitution 1");
-  CHECK(error_of(hertz_scene(kElastic, "  model: viscous\n  coefficient: 0.2\n")) ==
+  CHECK(test::scene_error_of(hertz_scene(kElastic, "  model: viscous\n  coefficient: 0.2\n")) ==
         "bad.yaml:11: damping.coefficient: found '0.2', expected no coefficient with contact_law hertz_mindlin: its "
         "dashpots follow material.restitution");
   // the linear law does not take the elastic constants
   const std::string linear = "name: l\nmaterial:\n  density: 1000\n  normal_stiffness: 2000\n  young_modulus: 1e8\n"
                              "particles:\n  - ball: {position: [0, 0, 0.004], radius: 0.0035}\ntime:\n  dt: 1e-5\n  steps: 1\n";
-  CHECK(error_of(linear).find("bad.yaml:5: material.young_modulus: unknown key") == 0);
+  CHECK(test::scene_error_of(linear).find("bad.yaml:5: material.young_modulus: unknown key") == 0);
 }

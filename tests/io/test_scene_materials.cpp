@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/scene.hpp"
+#include "scene_error_of.hpp"
 #include "io/yaml_map.hpp"
 #include "physics/ball_changes.hpp"
 #include "physics/hertz_mindlin_law.hpp"
@@ -40,15 +41,6 @@ const std::string kHertzSeed =
 const std::string kHertzOthers =
     "  hull: {density: 700, young_modulus: 5.0e7, poisson_ratio: 0.35, restitution: 0.3, friction: 0.6}\n"
     "  steel: {density: 7800, young_modulus: 2.0e11, poisson_ratio: 0.3, restitution: 0.8, friction: 0.2}\n";
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "bad.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 }  // namespace
 
@@ -146,18 +138,18 @@ TEST_CASE("a wall material alone makes a table; one material and none, the plain
 
 TEST_CASE("material names and keys are checked, naming the key, the value and what was expected",
           "[unit][scene][materials]") {
-  CHECK(error_of(scene_text(kHertzSeed, kHertzOthers, "material: husk")) ==
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, kHertzOthers, "material: husk")) ==
         "bad.yaml:12: particles[1].ball.material: found 'husk', expected the name of a material: one of default, "
         "hull, steel (default: the scene's `material`; more under `materials`)");
-  CHECK(error_of(scene_text(kHertzSeed, "  default: {density: 700}\n")) ==
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, "  default: {density: 700}\n")) ==
         "bad.yaml:4: materials: found the name 'default', expected a material name of 1 to 64 letters, digits, '_' or "
         "'-', not 'default' (the scene's `material`)");
-  CHECK(error_of(scene_text(kHertzSeed, "  hull: {density: 700, contact_law: linear, normal_stiffness: 10}\n")) ==
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, contact_law: linear, normal_stiffness: 10}\n")) ==
         "bad.yaml:4: materials.hull.contact_law: found 'linear', expected the scene's law 'hertz_mindlin' or none "
         "(one law per scene)");
-  CHECK(error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: -5}\n")).find(
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: -5}\n")).find(
             "materials.hull.young_modulus: found '-5', expected a number > 0") != std::string::npos);
-  CHECK(error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: 5e7, poisson_ratio: 0.3, "
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: 5e7, poisson_ratio: 0.3, "
                                         "restitution: 0.5, frictio: 0.3}\n"))
             .find("materials.hull.frictio: unknown key (did you mean 'friction'?)") != std::string::npos);
 }
