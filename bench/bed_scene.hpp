@@ -33,7 +33,7 @@ inline constexpr double kBedUnloadingStiffness = 8000.0;
 /// (k1 = ks = 2000 N/m, k2 = kBedUnloadingStiffness); friction 0.1 all; rolling: the rolling
 /// resistance model (mu_r = kBedRollingFriction where not none; EPSD with its default damping 0.3).
 inline Bed make_bed(int nx, int ny, int nz, std::string_view law = "linear",
-                    RollingResistance rolling = RollingResistance::none) {
+                    RollingResistance rolling = RollingResistance::none, int materials = 1) {
   Bed b;
   const double d = 0.007, spacing = 0.00699;
   if (law == HertzMindlinLaw::kName) {
@@ -74,6 +74,17 @@ inline Bed make_bed(int nx, int ny, int nz, std::string_view law = "linear",
   plane("y_high", Vec3(0, ly, 0), -Vec3::UnitY());
   plane("floor", Vec3::Zero(), Vec3::UnitZ());
   plane("lid", Vec3(0, 0, lz), -Vec3::UnitZ());
+  if (materials > 1) {  // alike materials, ball i of material i mod N: the table's loops at the same physics
+    MaterialTable& t = b.config.materials;
+    t.ball_materials = materials;
+    t.walls = static_cast<int>(b.walls.size());
+    t.pair.assign(static_cast<std::size_t>(materials * materials), b.config.particle_contact);
+    t.wall.assign(static_cast<std::size_t>(materials) * b.walls.size(), b.config.wall_contact);
+    t.elastic.assign(static_cast<std::size_t>(materials), b.config.ball_material);
+    b.config.contact_model = *find_material_pairs_model(b.config.contact_model.name, rolling);
+    b.particles.enable(OptionalField::material);
+    for (std::size_t i = 0; i < b.particles.size(); ++i) b.particles.material[i] = static_cast<std::uint32_t>(i % materials);
+  }
   return b;
 }
 

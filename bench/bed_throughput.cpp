@@ -1,8 +1,9 @@
 /// Whole-scene throughput of the dense bed:
-/// `bed_throughput [--law linear|hertz_mindlin|hysteretic_linear] [--rolling none|constant_torque|epsd] [nx ny nz]
-/// [repeats] [steps] [threads] [skin]`.
+/// `bed_throughput [--law linear|hertz_mindlin|hysteretic_linear] [--rolling none|constant_torque|epsd]
+/// [--materials N] [nx ny nz] [repeats] [steps] [threads] [skin]`.
 /// --law: the contact law (bench/bed_scene.hpp; default linear), for the cost of a law against linear;
-/// --rolling: its rolling resistance (mu_r 0.1; default none), for the cost of rolling resistance.
+/// --rolling: its rolling resistance (mu_r 0.1; default none), for the cost of rolling resistance;
+/// --materials: N alike materials (default 1), for the cost of the material-pairs loops.
 /// skin: the Verlet skin (m; default the bed's 1 mm), for the cost against skin (docs/performance.md).
 /// For each thread count of `threads` (comma-separated single digits, default 1,2): 200 warm-up steps, then `steps` timed steps (default 2000), repeated;
 /// one JSON line per run, then median, min and max particle-steps per second.
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   // --law NAME, anywhere: taken out before the positional arguments are read.
   std::string law = "linear";
   RollingResistance rolling = RollingResistance::none;
+  int materials = 1;  // --materials N: balls of N alike materials through the material-pairs loops
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     if (std::strcmp(argv[i], "--rolling") == 0 && i + 1 < argc) {
@@ -48,6 +50,12 @@ int main(int argc, char** argv) {
       if (!known) {
         std::fprintf(stderr, "bed_throughput: --rolling: found '%s', expected none, constant_torque or epsd\n",
                      name.c_str());
+        return 2;
+      }
+    } else if (std::strcmp(argv[i], "--materials") == 0 && i + 1 < argc) {
+      materials = std::atoi(argv[++i]);
+      if (materials < 1 || materials > 64) {
+        std::fprintf(stderr, "bed_throughput: --materials: found '%s', expected a count in [1, 64]\n", argv[i]);
         return 2;
       }
     } else if (std::strcmp(argv[i], "--law") == 0 && i + 1 < argc) {
@@ -75,7 +83,7 @@ int main(int argc, char** argv) {
     double particle_steps = 0.0;
     for (int r = 0; r < repeats; ++r) {
       const double rss_before = resident_bytes();
-      bench::Bed bed = bench::make_bed(nx, ny, nz, law, rolling);
+      bench::Bed bed = bench::make_bed(nx, ny, nz, law, rolling, materials);
       if (skin > 0.0) bed.config.skin = skin;
       Simulation sim(bed.config, std::move(bed.particles), std::move(bed.walls));
       sim.initialise();
@@ -95,18 +103,19 @@ int main(int argc, char** argv) {
       const double balls = static_cast<double>(sim.particles().size());
       // Held: what the engine's arrays hold (capacities); resident: growth of the process's RSS over
       // set-up and run (meaningful on the first run only, later runs reuse freed pages).
-      std::printf("{\"code\":\"pressdem\",\"case\":\"bed\",\"law\":\"%s\",\"rolling\":\"%s\",\"skin\":%g,\"threads\":%d,\"atoms\":%zu,\"steps\":%d,"
+      std::printf("{\"code\":\"pressdem\",\"case\":\"bed\",\"law\":\"%s\",\"rolling\":\"%s\",\"materials\":%d,\"skin\":%g,\"threads\":%d,\"atoms\":%zu,\"steps\":%d,"
                   "\"seconds\":%.4f,\"particle_steps_per_s\":%.4e,\"ns_per_particle_step\":%.2f,"
                   "\"held_bytes_per_ball\":%.0f,\"resident_bytes_per_ball\":%.0f,\"pairs_per_ball\":%.2f,"
                   "\"rebuilds\":%zu}\n",
-                  law.c_str(), std::string(rolling_resistance_name(rolling)).c_str(), sim.config().skin, threads, sim.particles().size(), steps, seconds, rate, 1e9 / rate,
+                  law.c_str(), std::string(rolling_resistance_name(rolling)).c_str(), materials, sim.config().skin, threads, sim.particles().size(), steps, seconds, rate, 1e9 / rate,
                   static_cast<double>(sim.memory_bytes()) / balls, (resident_bytes() - rss_before) / balls,
                   static_cast<double>(sim.neighbours().pair_count()) / balls, sim.neighbours().rebuild_count());
     }
     std::sort(rates.begin(), rates.end());
-    std::printf("bed %dx%dx%d, %s law, rolling resistance %s, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs), "
+    std::printf("bed %dx%dx%d, %s law, rolling resistance %s%s, %d threads: median %.4e particle-steps/s (min %.4e, max %.4e, %d runs), "
                 "%.1f ns per particle-step\n",
-                nx, ny, nz, law.c_str(), std::string(rolling_resistance_name(rolling)).c_str(), threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats,
+                nx, ny, nz, law.c_str(), std::string(rolling_resistance_name(rolling)).c_str(),
+                materials > 1 ? (", " + std::to_string(materials) + " materials").c_str() : "", threads, rates[rates.size() / 2], rates.front(), rates.back(), repeats,
                 1e9 / rates[rates.size() / 2]);
     const double per = 1e9 / particle_steps;
     std::printf("  cost per particle-step (ns): neighbours %.1f, particle contacts %.1f, wall contacts %.1f, "
