@@ -49,15 +49,16 @@ YAML::Node without_size(const YAML::Node& map) {
 }  // namespace
 
 YAML::Node material_keys(YAML::Node scene_material, const std::string& scene_file,
-                         const std::function<void(YamlMap)>& check_material, Material& mat) {
-  YamlMap own(scene_material, "material", scene_file);  // a map or an error naming the scene's line
+                         const std::function<void(YamlMap)>& check_material, Material& mat,
+                         const std::string& key) {
+  YamlMap own(scene_material, key, scene_file);  // a map or an error naming the scene's line
   if (!scene_material.IsMap()) return scene_material;
   // The scene's own map is edited in place (its size taken out, the file's keys added), so that its
   // keys and the map itself keep their lines for the messages of the material's reader.
   YAML::Node merged = scene_material;
   const bool own_size = own.has("size");
   if (own_size) {
-    YamlMap holder(scene_material, "material", scene_file);
+    YamlMap holder(scene_material, key, scene_file);
     double radius = 0.0;
     mat.size = read_ball_sizes(holder, radius);
     merged.remove("size");
@@ -65,7 +66,7 @@ YAML::Node material_keys(YAML::Node scene_material, const std::string& scene_fil
   if (!own.has("from")) return merged;
 
   const YAML::Node from = static_cast<const YAML::Node&>(scene_material)["from"];
-  const std::string where = location(scene_file, from, "material.from");
+  const std::string where = location(scene_file, from, key + ".from");
   if (!from.IsScalar() || from.Scalar().empty())
     own.fail("from", describe_node(from), "the path of a material file (relative to the scene file's folder)");
   const std::filesystem::path given(from.Scalar());

@@ -69,7 +69,7 @@ void read_named_materials(YamlMap& top, Scene& scene) {
           Material unused;
           read_material(std::move(m), c, unused);
         },
-        mat);
+        mat, key);
     YamlMap m(keys, key, top.file());
     // One law per scene: a material names the scene's law and rolling resistance or none.
     const std::string its_law = m.has("contact_law") ? m.text("contact_law") : law;

@@ -15,9 +15,11 @@ namespace pressdem {
 /// a regular file of at most 64 KiB), checked alone by check_material (errors name the file and
 /// its line) and its keys added where the scene has none; its `size` is mat.size unless the scene
 /// has one. SceneError for a bad path, a file that is no map or names another file, or a
-/// contact_law other than the file's.
+/// contact_law other than the file's. key: the map's dotted path in messages (`materials.NAME` for a
+/// named material).
 YAML::Node material_keys(YAML::Node scene_material, const std::string& scene_file,
-                         const std::function<void(YamlMap)>& check_material, Material& mat);
+                         const std::function<void(YamlMap)>& check_material, Material& mat,
+                         const std::string& key = "material");
 
 /// The keys of a material map (`material`, or one of `materials`, after material_keys) into c
 /// (its law, parameters and elastic constants) and mat (density, size).

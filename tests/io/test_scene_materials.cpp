@@ -147,6 +147,8 @@ TEST_CASE("material names and keys are checked, naming the key, the value and wh
   CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, contact_law: linear, normal_stiffness: 10}\n")) ==
         "bad.yaml:4: materials.hull.contact_law: found 'linear', expected the scene's law 'hertz_mindlin' or none "
         "(one law per scene)");
+  CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {from: none.yaml}\n")) ==
+        "bad.yaml:4: materials.hull.from: none.yaml: no such file");
   CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: -5}\n")).find(
             "materials.hull.young_modulus: found '-5', expected a number > 0") != std::string::npos);
   CHECK(test::scene_error_of(scene_text(kHertzSeed, "  hull: {density: 700, young_modulus: 5e7, poisson_ratio: 0.3, "
