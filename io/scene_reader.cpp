@@ -270,21 +270,18 @@ Scene parse_scene(const std::string& text, const std::string& file) {
     YamlMap sizes(feed, "flow.feed", file);
     double largest = 0.0;
     const std::optional<SizeDistribution> d = read_ball_sizes(sizes, largest);
+    const std::uint32_t fed_material = material_of(sizes, scene);  // as flow.feed.material reads it
     const YAML::Node density = feed["density"];
-    double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0) : scene.materials[0].density;
-    if (!density.IsDefined() && feed["material"].IsDefined() && feed["material"].IsScalar())
-      for (const Material& m : scene.materials)
-        if (m.name == feed["material"].Scalar()) rho = m.density;
+    const double rho = density.IsDefined() && density.IsScalar() ? density.as<double>(0.0)
+                                                                  : scene.materials[fed_material].density;
     if (rho > 0.0 && std::isfinite(rho)) {
       bounding.add(Vec3::Zero(), Vec3::Zero(), d ? 0.5 * d->smallest() : largest, rho);
       bounding.add(Vec3::Zero(), Vec3::Zero(), largest, rho);
-    }
-    const YAML::Node named = feed["material"];  // its balls' material, for the step limits
-    for (std::size_t k = 1; k < scene.materials.size(); ++k)
-      if (named.IsDefined() && named.IsScalar() && named.Scalar() == scene.materials[k].name && bounding.size() > 0) {
+      if (fed_material != 0) {  // the fed balls' material, for the step limits
         bounding.enable(OptionalField::material);
-        bounding.material[bounding.size() - 1] = bounding.material[bounding.size() - 2] = static_cast<std::uint32_t>(k);
+        bounding.material[bounding.size() - 1] = bounding.material[bounding.size() - 2] = fed_material;
       }
+    }
   }
   const double smallest =
       bounding.size() > 0 ? *std::min_element(bounding.radius.begin(), bounding.radius.end()) : 1.0;  // m
