@@ -38,12 +38,11 @@ ns_of_run() {
   shift
   "$build/bench/$bench" "$@" 2>/dev/null | python3 -c '
 import json, sys
-for line in sys.stdin:
-    if line.startswith("{"):
-        print("%.2f" % (1e9 / json.loads(line)["particle_steps_per_s"]))
-        break
-else:
-    sys.exit("alternate.sh: the run printed no JSON line")'
+first = next((line for line in sys.stdin if line.startswith("{")), None)
+sys.stdin.read()  # the rest too: a benchmark writing to a closed pipe would die of SIGPIPE
+if first is None:
+    sys.exit("alternate.sh: the run printed no JSON line")
+print("%.2f" % (1e9 / json.loads(first)["particle_steps_per_s"]))'
 }
 
 results=$(mktemp)

@@ -24,7 +24,6 @@ struct PressRig {
       const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
       ms.helicoid_wall = w;
       ms.sector_area = helicoid_sector_areas(scene.walls[w], turns);
-      ms.sector_of = [this, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
     }
     return ms;
   }

@@ -314,6 +314,7 @@ SurfacePoint ThreadSolid::to_body(const FaceHit& h, const ThreadLocal& L, bool i
   sp.normal = rotate(n);
   sp.distance = sign * dist;
   sp.feature = h.face;
+  if (h.face == 0) sp.turn_angle = std::max(0.0, -h.q.z() / c);  // the front face lies at height c t, t <= 0
   return sp;
 }
 

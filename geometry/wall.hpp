@@ -29,7 +29,8 @@ struct Wall {
     std::visit(
         [&](const auto& s) {
           s.query(body, reach, [&](const SurfacePoint& b) {
-            emit(SurfacePoint{pose.point_to_world(b.point), pose.direction_to_world(b.normal), b.distance, b.feature});
+            emit(SurfacePoint{pose.point_to_world(b.point), pose.direction_to_world(b.normal), b.distance, b.feature,
+                            b.turn_angle});
           });
         },
         shape);

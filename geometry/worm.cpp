@@ -105,6 +105,9 @@ Worm::Worm(const WormSpec& spec) : tip_radius_(spec.tip_radius) {
     angle = sections_.back().theta_end;
   }
   flags_.resize(sections_.size());
+  angle_after_.assign(sections_.size(), 0.0);
+  for (std::size_t i = sections_.size() - 1; i > 0; --i)
+    angle_after_[i - 1] = angle_after_[i] + sections_[i].front_angle_length();
   for (size_t i = 0; i + 1 < sections_.size(); ++i) {
     const ThreadSolid& lower = sections_[i];
     const ThreadSolid& upper = sections_[i + 1];
@@ -165,6 +168,12 @@ SurfacePoint Worm::step_point(const JoinStep& s, const JoinStep::Hit& h, const V
   return sp;
 }
 
+SurfacePoint Worm::section_point(int i, const FaceHit& h, const ThreadLocal& L, bool inside) const noexcept {
+  SurfacePoint sp = sections_[i].to_body(h, L, inside);
+  if (sp.feature == 0) sp.turn_angle += angle_after_[i];
+  return sp;
+}
+
 SurfacePoint Worm::closest(const Vec3& p) const noexcept {
   const bool inside = contains(p);
   // Sections nearest in z first; a section farther in z than the best distance cannot win.
@@ -204,17 +213,26 @@ SurfacePoint Worm::closest(const Vec3& p) const noexcept {
     }
   }
   if (best_step && step_hit.d2 < best.d2) return step_point(*best_step, step_hit, p, inside);
-  return sections_[best_section].to_body(best, best_local, inside);
+  return section_point(best_section, best, best_local, inside);
 }
 
 int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcept {
-  if (contains(p)) {
-    out[0] = closest(p);
-    return out[0].distance < reach ? 1 : 0;
+  const int count = static_cast<int>(sections_.size());
+  // contains(p), keeping the canonical coordinates of the last section it looked at: the faces'
+  // loop below needs them again (an arc tangent and a square root per section).
+  int known = -1;
+  ThreadLocal known_local;
+  for (int i = 0; i < count; ++i) {
+    if (!section_near(i, p.z(), 0.0)) continue;
+    known = i;
+    known_local = sections_[i].local(p);
+    if (sections_[i].contains(known_local)) {
+      out[0] = closest(p);
+      return out[0].distance < reach ? 1 : 0;
+    }
   }
   if (!(reach > 0.0)) return 0;
   const double limit2 = reach * reach;
-  const int count = static_cast<int>(sections_.size());
   const int last = count - 1;
   FaceHit cand[2];  // per kind: front, back
   int cand_section[2] = {-1, -1};
@@ -225,7 +243,7 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
   for (int i = 0; i < count; ++i) {
     if (!section_near(i, p.z(), reach)) continue;
     const ThreadSolid& s = sections_[i];
-    const ThreadLocal L = s.local(p);
+    const ThreadLocal L = i == known ? known_local : s.local(p);
     const helicoid::WellProfile wp = s.profile(L);
     FaceHit f, b;
     const double limit = std::max(cand[0].d2, cand[1].d2);
@@ -268,14 +286,14 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
       if (cand_section[k] < 0 || (k == 1 && front_end && back_end)) continue;
       FaceHit h = cand[k];
       if (cand[k].clip == FaceHit::kEnd) h.face = 2;
-      out[n++] = sections_[cand_section[k]].to_body(h, cand_local[k], false);
+      out[n++] = section_point(cand_section[k], h, cand_local[k], false);
     }
     return n;
   }
   // Face candidates in the body frame (needed to compare them with step points).
   SurfacePoint face_point[2];
   for (int k = 0; k < 2; ++k) {
-    if (cand_section[k] >= 0) face_point[k] = sections_[cand_section[k]].to_body(cand[k], cand_local[k], false);
+    if (cand_section[k] >= 0) face_point[k] = section_point(cand_section[k], cand[k], cand_local[k], false);
   }
   // Join steps: the nearest one whose point is a true local minimum (the edge rule of
   // ThreadSolid::free_candidates: a point on an edge shared by a step and a face counts once, when
@@ -328,7 +346,7 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
     const FaceHit end = sections_[last].end_hit(last_local);
     const bool ok = (end.end_edge == 0 && sections_[last].end_visible(last_local)) || (end.end_edge == 1 && front_end) ||
                     (end.end_edge == -1 && back_end);
-    if (ok && end.d2 < limit2) out[n++] = sections_[last].to_body(end, last_local, false);
+    if (ok && end.d2 < limit2) out[n++] = section_point(last, end, last_local, false);
   }
   if (step) out[n++] = step_point(*step, step_hit, p, false);
   return n;

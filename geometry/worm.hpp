@@ -84,10 +84,13 @@ struct Worm {
   };
   bool section_near(int i, double z, double margin) const noexcept;
   SurfacePoint step_point(const JoinStep& s, const JoinStep::Hit& h, const Vec3& p, bool inside) const noexcept;
+  /// Section i's surface point of a hit, its turn angle counted from the worm's end.
+  SurfacePoint section_point(int i, const FaceHit& h, const ThreadLocal& L, bool inside) const noexcept;
 
   std::vector<ThreadSolid> sections_;
   std::vector<JoinStep> steps_;
   std::vector<Flags> flags_;
+  std::vector<double> angle_after_;  ///< per section: the front face's angle (rad) in the sections after it
   double tip_radius_ = 0.0;
 };
 

@@ -227,7 +227,6 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
     const int turns = scene.sectors.turns;
     ms.helicoid_wall = w;
     ms.sector_area = helicoid_sector_areas(sim.walls()[w], turns);
-    ms.sector_of = [&sim, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
   }
   PressMeasurements measurements(ms);
   const WindowColumns columns = window_columns(sim, ms);

@@ -38,6 +38,7 @@ struct WallContactEvent {
   Vec3 normal;                  ///< unit, from the wall into the particle
   double normal_force = 0.0;    ///< N, compressive > 0
   double slip_energy = 0.0;     ///< J dissipated by slip in this step
+  double turn_angle = 0.0;      ///< a worm's front face: SurfacePoint::turn_angle (rad); 0 elsewhere
 };
 
 class ContactObserver {

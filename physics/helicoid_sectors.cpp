@@ -17,10 +17,9 @@ std::vector<double> helicoid_sector_areas(const Wall& worm_wall, int turns) {
   return areas;
 }
 
-int helicoid_sector(const Wall& worm_wall, const Vec3& world_point, int turns) {
-  const Worm& worm = std::get<Worm>(worm_wall.shape);
-  const double angle = worm.thread_angle_from_end(worm_wall.motion.to_body(world_point));
-  const int sector = static_cast<int>(std::floor(angle / kSectorAngle));
+int helicoid_sector(double turn_angle, int turns) {
+  if (!(turn_angle >= 0.0)) return -1;
+  const int sector = static_cast<int>(std::floor(turn_angle / kSectorAngle));
   return sector >= 0 && sector < kSectorsPerTurn * turns ? sector : -1;
 }
 

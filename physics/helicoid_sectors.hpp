@@ -12,7 +12,8 @@ inline constexpr int kSectorsPerTurn = 6;
 /// Exact areas (m^2) of the 6 * turns sectors of the worm wall's front face.
 std::vector<double> helicoid_sector_areas(const Wall& worm_wall, int turns);
 
-/// Sector of a front-face contact point (world frame, m), or -1 outside the measured turns.
-int helicoid_sector(const Wall& worm_wall, const Vec3& world_point, int turns);
+/// Sector of a front-face point at turn angle `turn_angle` (rad back from the worm's end,
+/// SurfacePoint::turn_angle), or -1 outside the measured turns.
+int helicoid_sector(double turn_angle, int turns);
 
 }  // namespace pressdem

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "physics/helicoid_sectors.hpp"
+
 namespace pressdem {
 
 PressMeasurements::PressMeasurements(MeasurementSettings settings) : settings_(std::move(settings)) {
@@ -32,11 +34,22 @@ void PressMeasurements::on_pair(int lane, const PairContactEvent& e) {
 void PressMeasurements::on_pairs(int lane, const PairContactBatch& b) {
   if (!settings_.heat) return;
   double* heat = lane_buffers_.data() + stride_ * lane + bins_;
+  // Pairs in storage order lie mostly in one bin after another: the bin's sum stays in a register
+  // while the bin does not change, adding in the same order as one += per pair would. A sticking
+  // pair adds its zero (no branch on it: half the pairs of a pressed bed stick, at random).
+  int bin = -1;
+  double sum = 0.0;
   for (int k = 0; k < b.count; ++k) {
-    if (b.slip_energy[k] == 0.0) continue;
     const double z = b.position[b.i[k]].z() - b.arm_i[k] * b.nz[k];  // the z of event(k).point
-    heat[settings_.bins.bin_of(z, bins_)] += b.slip_energy[k];
+    const int here = settings_.bins.bin_of(z, bins_);
+    if (here != bin) {
+      if (bin >= 0) heat[bin] = sum;
+      bin = here;
+      sum = heat[bin];
+    }
+    sum += b.slip_energy[k];
   }
+  if (bin >= 0) heat[bin] = sum;
 }
 
 void PressMeasurements::on_wall(int lane, const WallContactEvent& e) {
@@ -44,9 +57,9 @@ void PressMeasurements::on_wall(int lane, const WallContactEvent& e) {
   const int bin = settings_.bins.bin_of(e.point.z());
   if (settings_.heat) buf[bins_ + bin] += e.slip_energy;
   if (settings_.casing_pressure && e.wall == settings_.casing_wall) buf[bin] += e.normal_force;
-  if (e.wall == settings_.helicoid_wall && e.feature == settings_.helicoid_front_feature && settings_.sector_of) {
-    const int s = settings_.sector_of(e.point);
-    if (s >= 0 && s < sectors_) {
+  if (e.wall == settings_.helicoid_wall && e.feature == settings_.helicoid_front_feature && sectors_ > 0) {
+    const int s = helicoid_sector(e.turn_angle, sectors_ / kSectorsPerTurn);
+    if (s >= 0) {
       buf[2 * bins_ + s] += e.normal_force;
       buf[2 * bins_ + sectors_ + s] += e.slip_energy;
     }

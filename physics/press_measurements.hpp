@@ -4,7 +4,6 @@
 /// pressure and heat flux on sectors of the worm's front helicoid face, shaft torque and power,
 /// and the energy ledger per window.
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "physics/axial_bins.hpp"
@@ -23,12 +22,12 @@ struct MeasurementSettings {
   std::vector<int> cover_walls;             ///< covers whose pressure is recorded
   std::vector<double> cover_areas;          ///< m^2, one per cover
   std::vector<int> shaft_walls;             ///< walls turning with the shaft (worm, shaft): torque, power
-  /// Helicoid sectors: wall index of the worm, face feature of its front face, sector areas (m^2),
-  /// and the map from a front-face contact point (world) to a sector (-1: not in the measured turns).
+  /// Helicoid sectors: wall index of the worm, face feature of its front face, and the areas (m^2) of
+  /// the sectors of the measured turns (six per turn, physics/helicoid_sectors.hpp); a front-face
+  /// contact's sector comes from its turn angle (WallContactEvent::turn_angle).
   int helicoid_wall = -1;
   int helicoid_front_feature = 0;
   std::vector<double> sector_area;
-  std::function<int(const Vec3&)> sector_of;
 };
 
 /// Results of one window. Pressures are time averages over the window's steps.

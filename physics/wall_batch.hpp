@@ -35,6 +35,7 @@ struct alignas(kThreadScratchAlignment) WallBatch {
   Lanes arm;               ///< ball centre to contact point (m)
   Lanes px, py, pz;        ///< contact point on the wall (m, world)
   Lanes wvx, wvy, wvz;     ///< the wall's velocity there (m/s)
+  Lanes turn_angle;        ///< SurfacePoint::turn_angle (rad), for the observer
   Lanes spin_x, spin_y, spin_z;  ///< the ball's spin relative to the wall's (rad/s), Law::kRollingTorque only (set_spin)
 
   // Outputs of evaluate().
@@ -46,7 +47,7 @@ struct alignas(kThreadScratchAlignment) WallBatch {
   /// Appends one contact. shear: the history (m), or zero for a new one.
   void append(std::uint32_t i, int w, int history_slot, int face, const Vec3& normal, double depth,
               const Vec3& relative_velocity, double ball_mass, const Vec3& shear, double lever, const Vec3& point,
-              const Vec3& wall_velocity) noexcept {
+              const Vec3& wall_velocity, double turn) noexcept {
     const int k = count++;
     ball[k] = i, wall[k] = w, slot[k] = history_slot, feature[k] = face;
     nx[k] = normal.x(), ny[k] = normal.y(), nz[k] = normal.z();
@@ -57,6 +58,7 @@ struct alignas(kThreadScratchAlignment) WallBatch {
     arm[k] = lever;
     px[k] = point.x(), py[k] = point.y(), pz[k] = point.z();
     wvx[k] = wall_velocity.x(), wvy[k] = wall_velocity.y(), wvz[k] = wall_velocity.z();
+    turn_angle[k] = turn;
   }
 
   /// The spin of lane k's ball relative to its wall (rad/s), for a law with a rolling torque.

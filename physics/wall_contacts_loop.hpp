@@ -82,7 +82,7 @@ void wall_contacts_of_block_as(EngineState& engine, std::size_t b) {
         s.overlap_wall = w;
       }
       if (observer)
-        observer->on_wall(lane, {i, w, batch.feature[k], point, nrm, batch.normal_force[k], batch.slip[k]});
+        observer->on_wall(lane, {i, w, batch.feature[k], point, nrm, batch.normal_force[k], batch.slip[k], batch.turn_angle[k]});
     }
     batch.count = 0;
   };
@@ -130,7 +130,7 @@ void wall_contacts_of_block_as(EngineState& engine, std::size_t b) {
         const Vec3 wall_velocity = pose.velocity_at(sp.point);
         const Vec3 vrel = p.velocity[i] - arm * p.omega[i].cross(nrm) - wall_velocity;
         batch.append(i, w, slot, sp.feature, nrm, overlap, vrel, p.mass[i],
-                     slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity);
+                     slot >= 0 ? history[slot].shear : Vec3(Vec3::Zero()), arm, sp.point, wall_velocity, sp.turn_angle);
         if constexpr (kExtra > 0)  // a contact without a slot starts afresh every step, as its shear
           for (int c = 0; c < kExtra; ++c) extra_lanes.history[c][batch.count - 1] = slot >= 0 ? wall_extra[i][slot][c] : 0.0;
         if constexpr (Law::kMaterialPairs)

@@ -1,11 +1,12 @@
 /// Bookkeeping of the press measurements (reference paper, section 2.6; ARCHITECTURE.md §8) in the
 /// main scene (configs/okb1_main.yaml, shortened to 0.1 s with 500-step windows), run as the run driver
-/// runs it (io/run_driver.cpp: servo cover, helicoid sectors from the live worm pose), with a second
+/// runs it (io/run_driver.cpp: servo cover, helicoid sectors from the worm query), with a second
 /// observer of our own beside PressMeasurements:
 ///  - pressure: casing-bin pressure x bin area + cover pressure x area + sector pressure x sector area,
 ///    times the window's steps, equals the sum of the normal forces of the contacts on those surfaces in
 ///    the same steps (casing and covers: WallLoad.normal_force; sectors: front-face contacts of the worm
-///    in its last 2 turns, selected here by Worm::thread_angle_from_end independently of sector_of);
+///    in its last 2 turns, selected here by Worm::thread_angle_from_end of the contact point, independently
+///    of the turn angle the worm query reports);
 ///  - heat: the segment heat of a window equals the ledger's slip dissipation over it, and the sector
 ///    heat is the part of it on the front face's measured turns.
 /// Tolerance 1e-9 relative: both sides add the same doubles in different orders and groupings (per
@@ -157,7 +158,6 @@ TEST_CASE("press measurements: pressure and heat sums equal the contact sums of 
   const int worm = scene.sectors.worm_wall, turns = scene.sectors.turns;
   ms.helicoid_wall = worm;
   ms.sector_area = helicoid_sector_areas(sim.walls()[worm], turns);
-  ms.sector_of = [&sim, worm, turns](const Vec3& x) { return helicoid_sector(sim.walls()[worm], x, turns); };
   REQUIRE(ms.casing_pressure);
   REQUIRE(ms.heat);
   PressMeasurements meas(ms);

@@ -124,7 +124,17 @@ TEST_CASE("a contact point on the front face lands in the sector of its angle ba
                                      << " m, angle back " << p.back << " rad: point (" << x.x() << ", " << x.y()
                                      << ", " << x.z() << "), distance " << wall.signed_distance(x) << " m");
           CHECK(std::abs(wall.signed_distance(x)) < 1e-12);
-          CHECK(helicoid_sector(wall, x, turns) == p.expected);
+          // A ball centre 1 um off the face along its normal: the query's front-face point is x, with
+          // its turn angle (to round-off of the rotations: 1e-9 rad).
+          const FrozenPose pose = wall.motion.frozen();
+          const Vec3 normal = pose.direction_to_world(std::get<Worm>(wall.shape).closest(pose.to_body(x)).normal);
+          const Vec3 lifted = x + 1e-6 * normal;
+          double turn = -1.0;
+          wall.query(lifted, 1e-5, [&](const SurfacePoint& s) {
+            if (s.feature == 0) turn = s.turn_angle;
+          });
+          CHECK(std::abs(turn - p.back) < 1e-9);
+          CHECK(helicoid_sector(turn, turns) == p.expected);
         }
       }
     }

@@ -39,7 +39,7 @@ void check_batch(const LinearContactLaw& law, std::uint64_t seed) {
     c.overlap = 1e-4 * (1.0 + u(rng));
     c.mass = 1e-4 * (1.5 + u(rng));
     contacts.push_back(c);
-    batch.append(7, 2, 1, 0, c.normal, c.overlap, c.velocity, c.mass, c.shear, 0.0035, Vec3::Zero(), Vec3::Zero());
+    batch.append(7, 2, 1, 0, c.normal, c.overlap, c.velocity, c.mass, c.shear, 0.0035, Vec3::Zero(), Vec3::Zero(), 0.0);
   }
   if (law.viscous_ratio > 0.0) batch.evaluate<true>(law, dt);
   else batch.evaluate<false>(law, dt);

@@ -86,7 +86,6 @@ class MainRun {
       const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
       ms.helicoid_wall = w;
       ms.sector_area = helicoid_sector_areas(sim.walls()[w], turns);
-      ms.sector_of = [&sim, w, turns](const Vec3& x) { return helicoid_sector(sim.walls()[w], x, turns); };
     }
     return ms;
   }
