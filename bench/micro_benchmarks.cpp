@@ -5,6 +5,9 @@
 /// cores, to read the engine's 1-to-2-thread speed-up against.
 #include <benchmark/benchmark.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <atomic>
 #include <random>
 #include <vector>
@@ -101,9 +104,17 @@ BENCHMARK(stream_triad)->Arg(6)->Arg(300)->Threads(1)->Threads(2)->UseRealTime()
 /// turn): what a ball's data cost when they change core between two phases of the step. Both threads
 /// run the same fixed iteration count; the real time reported per iteration (wall time over both
 /// threads' iterations) is one hand-over, half a round trip.
+/// Each thread is bound to a core of its own (cores 0 and 1): a process started with OMP_PROC_BIND
+/// set is bound to one core, which the two spinning threads would share, every hand-over waiting for
+/// the scheduler. Where a core is not allowed the thread stays where it was (both threads must run
+/// the loop: the other one waits for each turn).
 void cache_line_round_trip(benchmark::State& state) {
   alignas(64) static std::atomic<std::int64_t> turn{0};
   const std::int64_t me = state.thread_index();
+  cpu_set_t own;
+  CPU_ZERO(&own);
+  CPU_SET(static_cast<int>(me), &own);
+  pthread_setaffinity_np(pthread_self(), sizeof own, &own);
   if (me == 0) turn.store(0);  // before the threads' common start; thread 1 waits for 1 at first, which no finished run leaves
   std::int64_t k = 0;
   for (auto _ : state) {
