@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "io/scene.hpp"
-#include "physics/helicoid_sectors.hpp"
 #include "physics/press_measurements.hpp"
 #include "physics/servo_controller.hpp"
 
@@ -13,19 +12,10 @@ namespace pressdem::bench {
 struct PressRig {
   /// measure: observe the contacts for the scene's measurements (as a run does when it measures).
   PressRig(const Scene& scene, bool measure)
-      : sim(scene.config, scene.particles, scene.walls), measurements(settings(scene)) {
+      : sim(scene.config, scene.particles, scene.walls), measurements(scene.measurements) {
     for (const ServoSettings& s : scene.servos) servos.emplace_back(s, sim.config().skin, scene.config.dt);
     if (!servos.empty()) sim.set_controller(&servos.front());
     if (measure && scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);
-  }
-  MeasurementSettings settings(const Scene& scene) {
-    MeasurementSettings ms = scene.measurements;
-    if (scene.sectors.worm_wall >= 0) {
-      const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
-      ms.helicoid_wall = w;
-      ms.sector_area = helicoid_sector_areas(scene.walls[w], turns);
-    }
-    return ms;
   }
   Simulation sim;
   PressMeasurements measurements;

@@ -144,8 +144,18 @@ bool Worm::section_near(int i, double z, double margin) const noexcept {
 }
 
 bool Worm::contains(const Vec3& p) const noexcept {
+  int known;
+  ThreadLocal known_local;
+  return contains(p, known, known_local);
+}
+
+bool Worm::contains(const Vec3& p, int& known, ThreadLocal& known_local) const noexcept {
+  known = -1;
   for (int i = 0; i < static_cast<int>(sections_.size()); ++i) {
-    if (section_near(i, p.z(), 0.0) && sections_[i].contains(sections_[i].local(p))) return true;
+    if (!section_near(i, p.z(), 0.0)) continue;
+    known = i;
+    known_local = sections_[i].local(p);
+    if (sections_[i].contains(known_local)) return true;
   }
   return false;
 }
@@ -217,20 +227,15 @@ SurfacePoint Worm::closest(const Vec3& p) const noexcept {
 }
 
 int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcept {
-  const int count = static_cast<int>(sections_.size());
-  // contains(p), keeping the canonical coordinates of the last section it looked at: the faces'
-  // loop below needs them again (an arc tangent and a square root per section).
-  int known = -1;
+  // The faces' loop below reuses the canonical coordinates the inside test computed (an arc tangent
+  // and a square root per section).
+  int known;
   ThreadLocal known_local;
-  for (int i = 0; i < count; ++i) {
-    if (!section_near(i, p.z(), 0.0)) continue;
-    known = i;
-    known_local = sections_[i].local(p);
-    if (sections_[i].contains(known_local)) {
-      out[0] = closest(p);
-      return out[0].distance < reach ? 1 : 0;
-    }
+  if (contains(p, known, known_local)) {
+    out[0] = closest(p);
+    return out[0].distance < reach ? 1 : 0;
   }
+  const int count = static_cast<int>(sections_.size());
   if (!(reach > 0.0)) return 0;
   const double limit2 = reach * reach;
   const int last = count - 1;

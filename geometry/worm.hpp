@@ -83,6 +83,9 @@ struct Worm {
     int step[2][2] = {{-1, -1}, {-1, -1}};  ///< [front/back][top/bottom clip]: index of the step the edge borders, or -1
   };
   bool section_near(int i, double z, double margin) const noexcept;
+  /// contains(p), telling the last section it looked at (known, -1: none) and p's canonical
+  /// coordinates there.
+  bool contains(const Vec3& p, int& known, ThreadLocal& known_local) const noexcept;
   SurfacePoint step_point(const JoinStep& s, const JoinStep::Hit& h, const Vec3& p, bool inside) const noexcept;
   /// Section i's surface point of a hit, its turn angle counted from the worm's end.
   SurfacePoint section_point(int i, const FaceHit& h, const ThreadLocal& L, bool inside) const noexcept;

@@ -20,7 +20,6 @@
 #include "io/results_file.hpp"
 #include "io/run_summary.hpp"
 #include "io/xdmf.hpp"
-#include "physics/helicoid_sectors.hpp"
 
 #ifndef PRESSDEM_VERSION
 #define PRESSDEM_VERSION "0.0.0"
@@ -221,13 +220,7 @@ int run_scene(const Scene& scene, const RunOptions& options, RunSummary* summary
   if (!servos.servos.empty() || !servos.pistons.empty() || !scene.wall_starts.empty()) sim.set_controller(&servos);
   CalibrationRecorder calibration(scene);
 
-  MeasurementSettings ms = scene.measurements;
-  if (scene.sectors.worm_wall >= 0) {
-    const int w = scene.sectors.worm_wall;
-    const int turns = scene.sectors.turns;
-    ms.helicoid_wall = w;
-    ms.sector_area = helicoid_sector_areas(sim.walls()[w], turns);
-  }
+  const MeasurementSettings& ms = scene.measurements;
   PressMeasurements measurements(ms);
   const WindowColumns columns = window_columns(sim, ms);
   if (scene.measure && measurements.needs_contacts()) sim.set_observer(&measurements);

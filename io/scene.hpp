@@ -72,7 +72,7 @@ struct Scene {
   std::vector<PistonSettings> pistons;  ///< covers with a piston block
   std::vector<WallStartSettings> wall_starts;  ///< walls with a start_time
   bool measure = false;             ///< the scene has a measurements block
-  MeasurementSettings measurements; ///< sector_area is set up by the run (from the worm wall)
+  MeasurementSettings measurements; ///< what the run's PressMeasurements takes, sectors included
   HelicoidSectors sectors;
   SummaryInterval summary;
   std::optional<BulkDensitySettings> bulk_density;  ///< measurements.bulk_density

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "io/scene_sections.hpp"
+#include "physics/helicoid_sectors.hpp"
 
 namespace pressdem {
 
@@ -106,6 +107,8 @@ void read_measurements(YamlMap m, Scene& scene) {
     scene.sectors.worm_wall = w;
     scene.sectors.turns = static_cast<int>(h.integer("turns", 2, Range{1, 1000}));
     h.finish();
+    s.helicoid_wall = w;
+    s.sector_area = helicoid_sector_areas(scene.walls[w], scene.sectors.turns);
   }
   const YAML::Node from = m.node_of("summary_from");
   if (from.IsDefined() && from.IsScalar() && from.Scalar() == "steady") {

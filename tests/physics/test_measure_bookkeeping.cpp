@@ -154,10 +154,10 @@ TEST_CASE("press measurements: pressure and heat sums equal the contact sums of 
   Simulation sim(scene.config, scene.particles, scene.walls);
   ServoController servo(scene.servos.front(), sim.config().skin, scene.config.dt);
   sim.set_controller(&servo);
-  MeasurementSettings ms = scene.measurements;
+  const MeasurementSettings& ms = scene.measurements;
   const int worm = scene.sectors.worm_wall, turns = scene.sectors.turns;
-  ms.helicoid_wall = worm;
-  ms.sector_area = helicoid_sector_areas(sim.walls()[worm], turns);
+  REQUIRE(ms.helicoid_wall == worm);
+  REQUIRE(ms.sector_area.size() == static_cast<std::size_t>(kSectorsPerTurn * turns));
   REQUIRE(ms.casing_pressure);
   REQUIRE(ms.heat);
   PressMeasurements meas(ms);

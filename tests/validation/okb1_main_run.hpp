@@ -12,7 +12,6 @@
 #include <string>
 
 #include "io/scene.hpp"
-#include "physics/helicoid_sectors.hpp"
 #include "physics/press_measurements.hpp"
 #include "physics/servo_controller.hpp"
 
@@ -51,7 +50,7 @@ class MainRun {
       : scene_(scene),
         sim_(scene.config, scene.particles, scene.walls),
         servo_(scene.servos.at(0), sim_.config().skin, scene.config.dt),
-        measurements_(settings(scene, sim_)) {
+        measurements_(scene.measurements) {
     sim_.set_controller(&servo_);
     if (scene.measure && measurements_.needs_contacts()) sim_.set_observer(&measurements_);
     sim_.initialise();
@@ -80,15 +79,6 @@ class MainRun {
   const PressMeasurements& measurements() const { return measurements_; }
 
  private:
-  static MeasurementSettings settings(const Scene& scene, const Simulation& sim) {
-    MeasurementSettings ms = scene.measurements;
-    if (scene.sectors.worm_wall >= 0) {
-      const int w = scene.sectors.worm_wall, turns = scene.sectors.turns;
-      ms.helicoid_wall = w;
-      ms.sector_area = helicoid_sector_areas(sim.walls()[w], turns);
-    }
-    return ms;
-  }
   const Scene& scene_;
   Simulation sim_;
   ServoController servo_;
