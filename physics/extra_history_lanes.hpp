@@ -3,10 +3,13 @@
 /// keeps history beyond the shear (Law::kExtraHistory > 0, physics/contact_law.hpp): kept by the
 /// contact loop beside its batch, so that the batches of the other laws stay as they are.
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include "core/particle_store.hpp"
 #include "physics/contact_law.hpp"
+#include "physics/flat_lanes.hpp"
 
 namespace pressdem {
 
@@ -32,6 +35,71 @@ struct ExtraHistoryLanes {
     if constexpr (Width > 1) history[1][k] = c.h1;
     if constexpr (Width > 2) history[2][k] = c.h2;
     dissipated[k] = c.dissipated;
+  }
+
+  /// Lanes 0 .. count - 1 from the entries' history (Width doubles per entry, entry[k]'s at
+  /// extra[Width entry[k]]): N lanes of consecutive entries by one interleaved load, the others
+  /// one by one. Copies only, so every way gives the same lanes.
+  template <int Width>
+  void gather_from(const double* __restrict extra, const std::uint32_t* entry, int count) noexcept {
+    int k = 0;
+    for (const int n = static_cast<int>(hn::Lanes(lanes::Doubles())); k + n <= count; k += n) {
+      if (!consecutive(entry + k)) continue_one_by_one<Width, true>(extra, entry, k, k + n);
+      else copy_block<Width, true>(const_cast<double*>(extra) + std::size_t{Width} * entry[k], k);
+    }
+    continue_one_by_one<Width, true>(extra, entry, k, count);
+  }
+  /// The same back: lanes 0 .. count - 1 into the entries' history.
+  template <int Width>
+  void scatter_to(double* __restrict extra, const std::uint32_t* entry, int count) noexcept {
+    int k = 0;
+    for (const int n = static_cast<int>(hn::Lanes(lanes::Doubles())); k + n <= count; k += n) {
+      if (!consecutive(entry + k)) continue_one_by_one<Width, false>(extra, entry, k, k + n);
+      else copy_block<Width, false>(extra + std::size_t{Width} * entry[k], k);
+    }
+    continue_one_by_one<Width, false>(extra, entry, k, count);
+  }
+
+ private:
+  /// Whether the N entries from `entry` on follow each other.
+  static bool consecutive(const std::uint32_t* entry) noexcept {
+    const lanes::Uint32s du;
+    return hn::AllTrue(du, hn::Eq(hn::LoadU(du, entry), hn::Iota(du, entry[0])));
+  }
+  /// Lanes k .. k + N - 1 from (In) or into the Width N doubles at block, entry after entry.
+  template <int Width, bool In>
+  void copy_block(double* block, int k) noexcept {
+    static_assert(Width >= 1 && Width <= 4);
+    const lanes::Doubles d;
+    hn::Vec<lanes::Doubles> a, b, c, e;
+    if constexpr (In) {
+      if constexpr (Width == 1) a = hn::LoadU(d, block);
+      if constexpr (Width == 2) hn::LoadInterleaved2(d, block, a, b);
+      if constexpr (Width == 3) hn::LoadInterleaved3(d, block, a, b, c);
+      if constexpr (Width == 4) hn::LoadInterleaved4(d, block, a, b, c, e);
+      hn::StoreU(a, d, history[0].data() + k);
+      if constexpr (Width > 1) hn::StoreU(b, d, history[1].data() + k);
+      if constexpr (Width > 2) hn::StoreU(c, d, history[2].data() + k);
+      if constexpr (Width > 3) hn::StoreU(e, d, history[3].data() + k);
+    } else {
+      a = hn::LoadU(d, history[0].data() + k);
+      if constexpr (Width > 1) b = hn::LoadU(d, history[1].data() + k);
+      if constexpr (Width > 2) c = hn::LoadU(d, history[2].data() + k);
+      if constexpr (Width > 3) e = hn::LoadU(d, history[3].data() + k);
+      if constexpr (Width == 1) hn::StoreU(a, d, block);
+      if constexpr (Width == 2) hn::StoreInterleaved2(a, b, d, block);
+      if constexpr (Width == 3) hn::StoreInterleaved3(a, b, c, d, block);
+      if constexpr (Width == 4) hn::StoreInterleaved4(a, b, c, e, d, block);
+    }
+  }
+  /// Lanes begin .. end - 1 one by one.
+  template <int Width, bool In, class Pointer>
+  void continue_one_by_one(Pointer extra, const std::uint32_t* entry, int begin, int end) noexcept {
+    for (int k = begin; k < end; ++k)
+      for (int c = 0; c < Width; ++c) {
+        if constexpr (In) history[c][k] = extra[std::size_t{Width} * entry[k] + c];
+        else extra[std::size_t{Width} * entry[k] + c] = history[c][k];
+      }
   }
 };
 

@@ -187,27 +187,28 @@ void compute_pair_region(EngineState& engine, std::size_t r, PairBatch& batch, B
     const int lanes = batch.count;
     if (lanes == 0) continue;
     batch.complete<Viscous>(sources);
-    if constexpr (kExtra > 0)
-      for (int k = 0; k < lanes; ++k) {
-        for (int c = 0; c < kExtra; ++c) extra_lanes.history[c][k] = extra[std::size_t{kExtra} * batch.entry[k] + c];
-        if constexpr (Law::kRollingSpring) {  // I_r = 1 / (1 / (I_i + m_i r_i^2) + 1 / (I_j + m_j r_j^2))
-          const std::uint32_t i = batch.row[k], j = batch.partner[k];
-          const double* const inv_inertia = engine.particles.inv_inertia.data();
-          const double about_i = 1.0 / inv_inertia[i] + mass[i] * radius[i] * radius[i];
-          const double about_j = 1.0 / inv_inertia[j] + mass[j] * radius[j] * radius[j];
-          extra_lanes.rolling_inertia[k] = about_i * about_j / (about_i + about_j);
-        }
+    if constexpr (kExtra > 0) extra_lanes.template gather_from<kExtra>(extra, batch.entry.data(), lanes);
+    if constexpr (Law::kRollingSpring)
+      for (int k = 0; k < lanes; ++k) {  // I_r = 1 / (1 / (I_i + m_i r_i^2) + 1 / (I_j + m_j r_j^2))
+        const std::uint32_t i = batch.row[k], j = batch.partner[k];
+        const double* const inv_inertia = engine.particles.inv_inertia.data();
+        const double about_i = 1.0 / inv_inertia[i] + mass[i] * radius[i] * radius[i];
+        const double about_j = 1.0 / inv_inertia[j] + mass[j] * radius[j] * radius[j];
+        extra_lanes.rolling_inertia[k] = about_i * about_j / (about_i + about_j);
       }
     if constexpr (Law::kMaterialPairs)
       for (int k = 0; k < lanes; ++k) batch.kind[k] = materials.pair_kind(material[batch.row[k]], material[batch.partner[k]]);
     batch.evaluate<Viscous, Law>(parameters, dt, &extra_lanes, materials.pair.data());
     s.spring += batch.stored_sum;
     s.slip += batch.slip_sum;
-    if constexpr (kExtra > 0)
-      for (int k = 0; k < lanes; ++k) {
-        for (int c = 0; c < kExtra; ++c) extra[std::size_t{kExtra} * batch.entry[k] + c] = extra_lanes.history[c][k];
-        s.dissipated += extra_lanes.dissipated[k];
-      }
+    if constexpr (kExtra > 0) {
+      // The sum in a register, lane after lane as before: through memory, each addition would wait
+      // on the store of the one before (s may alias the history).
+      double dissipated = s.dissipated;
+      extra_lanes.template scatter_to<kExtra>(extra, batch.entry.data(), lanes);
+      for (int k = 0; k < lanes; ++k) dissipated += extra_lanes.dissipated[k];
+      s.dissipated = dissipated;
+    }
     if (batch.largest_overlap_fraction > s.overlap) {  // the first lane with the largest overlap
       int k = 0;
       while (k + 1 < lanes && batch.overlap_fraction(k) != batch.largest_overlap_fraction) ++k;
