@@ -41,8 +41,8 @@ void finish_lanes(D d, const Model& model, const EngineState& engine, const Plai
   const std::size_t n = hn::Lanes(d);
   const double dt = engine.config.dt;
   const std::uint32_t* const record = engine.records.offset.data();
-  const double* const dashpot_f = Model::kReadsDashpots ? engine.dashpot_force.front().data() : nullptr;
-  const double* const dashpot_t = Model::kReadsDashpots ? engine.dashpot_torque.front().data() : nullptr;
+  double* const dashpot_f = Model::kReadsDashpots ? const_cast<double*>(engine.dashpot_force.front().data()) : nullptr;
+  double* const dashpot_t = Model::kReadsDashpots ? const_cast<double*>(engine.dashpot_torque.front().data()) : nullptr;
   auto set = [d](double value) { return hn::Set(d, value); };
   const std::size_t c0 = 3 * i;
   const V m_n = hn::LoadU(d, b.mass + i), im_n = hn::LoadU(d, b.inv_mass + i), ii_n = hn::LoadU(d, b.inv_inertia + i);
@@ -63,6 +63,10 @@ void finish_lanes(D d, const Model& model, const EngineState& engine, const Plai
     if constexpr (Model::kDoesWork) {
       const V fd = model.force(d, f, v, Model::kReadsDashpots ? dashpot_f + c : nullptr);
       const V md = model.force(d, tq, w, Model::kReadsDashpots ? dashpot_t + c : nullptr);
+      if constexpr (Model::kReadsDashpots) {  // zero again for the next step's contacts, on lines in cache
+        hn::StoreU(hn::Zero(d), d, dashpot_f + c);
+        hn::StoreU(hn::Zero(d), d, dashpot_t + c);
+      }
       s.damp_back = hn::MulAdd(fd, v, hn::MulAdd(md, w, s.damp_back));
       const V v_next = hn::MulAdd(hn::Mul(set(dt), im), f, v);
       const V w_next = hn::MulAdd(hn::Mul(set(dt), ii), tq, w);

@@ -105,11 +105,15 @@ void kick_drift_and_measure(EngineState& engine) {
   const bool built = engine.neighbours.reference_position.size() == n;
   engine.position_sums.assign(blocks, PositionSums{});
   // The step's forces are summed from zero: wall contacts (of the balls with candidates only), pairs, gather.
+  // The dashpot sums start the step at zero: a finish that reads them clears them after (the viscous
+  // model, physics/finish_loop.hpp), so that only new balls and the other models' steps need zeros here.
   const bool viscous = engine.config.wall_contact.viscous_ratio > 0.0 || engine.config.particle_contact.viscous_ratio > 0.0;
+  const bool cleared = engine.config.damping == DampingModel::viscous && engine.dashpot_force.size() == n;
   if (viscous) {
-    engine.dashpot_force.resize(n);
-    engine.dashpot_torque.resize(n);
+    engine.dashpot_force.resize(n, Vec3::Zero());
+    engine.dashpot_torque.resize(n, Vec3::Zero());
   }
+  const bool fill = viscous && !cleared;
   // Thread t drifts the blocks of its share, whose wall contacts it takes and which it finishes
   // (compute_forces_and_finish): their lines stay in its core's caches.
 #pragma omp parallel
@@ -120,7 +124,7 @@ void kick_drift_and_measure(EngineState& engine) {
       const std::size_t begin = engine.split.block_start[b], end = engine.split.block_start[b + 1];
       if (built) drift_balls<Move, true>(engine, begin, end, engine.position_sums[b]);
       else drift_balls<Move, false>(engine, begin, end, engine.position_sums[b]);
-      if (viscous) {
+      if (fill) {
         std::fill(engine.dashpot_force.begin() + begin, engine.dashpot_force.begin() + end, Vec3::Zero());
         std::fill(engine.dashpot_torque.begin() + begin, engine.dashpot_torque.begin() + end, Vec3::Zero());
       }

@@ -10,7 +10,8 @@ namespace pressdem {
 /// A damping policy, as the finish kernel (physics/finish_loop.hpp) uses it:
 /// - kName: its name in a scene (`damping.model`);
 /// - kDoesWork: whether it adds damping forces (their work enters the ledger's damping term);
-/// - kReadsDashpots: whether force() reads the contacts' dashpot sums of the ball (viscous);
+/// - kReadsDashpots: whether force() reads the contacts' dashpot sums of the ball (viscous); the
+///   finish then clears them for the next step's contacts;
 /// - active(engine): whether it acts in this step (else the finish runs as NoDamping);
 /// - Model(engine): built once per block from the engine's settings;
 /// - force(d, f, rate, dashpot): the damping force on the lanes of d (flat components of forces f
