@@ -72,8 +72,9 @@ void NeighbourList::build(const ParticleStore& particles) {
         }
   }
 
-  double max_radius = 0.0;
-  for (double r : particles.radius) max_radius = std::max(max_radius, r);
+  double max_radius = 0.0, min_radius = INFINITY;
+  for (double r : particles.radius) max_radius = std::max(max_radius, r), min_radius = std::min(min_radius, r);
+  common_radius_ = n > 0 && min_radius == max_radius ? max_radius : 0.0;
   grid_.build(particles.position, std::max(2.0 * max_radius + skin_, 1e-9));
   cell_position_.resize(n);
   cell_radius_.resize(n);

@@ -24,6 +24,9 @@ class NeighbourList {
   explicit NeighbourList(double skin = 0.0) : skin_(skin) {}
 
   double skin() const noexcept { return skin_; }
+  /// The radius of every particle at the last build (m), 0 when the radii differ (or none were
+  /// built): the pair filter then needs no radius per entry.
+  double common_radius() const noexcept { return common_radius_; }
   void set_skin(double skin) noexcept { skin_ = skin; }
 
   /// The contact law's history beyond the shear: `width` doubles per entry (0 .. kMaxExtraHistory,
@@ -95,6 +98,7 @@ class NeighbourList {
 
   /// Entries whose balls overlap (their centres closer than the sum of the radii).
   std::size_t overlapping_entries(const ParticleStore& particles) const;
+  double common_radius_ = 0.0;
   double skin_;
   int extra_width_ = 0;
   unsigned extra_odd_mask_ = 0;

@@ -88,6 +88,8 @@ std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint3
     const std::uint32_t n = static_cast<std::uint32_t>(hn::Lanes(d));
     const double* const xs = x->data();  // the caller has entries, so balls
     int count = batch.count;  // a local: the lane stores (std::uint32_t) may alias the member (int)
+    // Balls of one size (the list knows it from its build): no radius per entry to gather.
+    const double common = engine.neighbours.common_radius();
     for (; end - e >= n && count <= PairBatch::kSize - static_cast<int>(n); e += n) {
       const Uint32Vec ek = hn::Iota(du, e), ik = hn::LoadU(du, row + e), jk = hn::LoadU(du, partner + e);
       NearBalls near;
@@ -95,7 +97,11 @@ std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint3
       const Xyz xi = rows_near ? near.xyz(xs) : xyz_of(xs, ik), xj = xyz_of(xs, jk);
       const DoubleVec dx = hn::Sub(xi.x, xj.x), dy = hn::Sub(xi.y, xj.y), dz = hn::Sub(xi.z, xj.z);
       const DoubleVec d2 = squared_distance(dx, dy, dz);
-      const DoubleVec ri = rows_near ? near.value(radius) : value_of(radius, ik), rj = value_of(radius, jk);
+      DoubleVec ri = hn::Set(d, common), rj = ri;
+      if (common == 0.0) {
+        ri = rows_near ? near.value(radius) : value_of(radius, ik);
+        rj = value_of(radius, jk);
+      }
       const DoubleVec reach = hn::Add(ri, rj);
       const unsigned touches = mask_bits(d, hn::Lt(d2, hn::Mul(reach, reach)));
       if (touches != 0) {  // none touch: most groups of a loose packing (the 2 mm press) store nothing
@@ -106,8 +112,13 @@ std::uint32_t take_touching(EngineState& engine, std::uint32_t first, std::uint3
         compress_to(d, batch.dx.data() + k, touches, dx);
         compress_to(d, batch.dy.data() + k, touches, dy);
         compress_to(d, batch.dz.data() + k, touches, dz);
-        compress_to(d, batch.ri.data() + k, touches, ri);
-        compress_to(d, batch.rj.data() + k, touches, rj);
+        if (common == 0.0) {
+          compress_to(d, batch.ri.data() + k, touches, ri);
+          compress_to(d, batch.rj.data() + k, touches, rj);
+        } else {
+          hn::StoreU(ri, d, batch.ri.data() + k);
+          hn::StoreU(rj, d, batch.rj.data() + k);
+        }
         count += std::popcount(touches);
       }
       const unsigned was = mask_bits(d8, hn::Ne(hn::LoadU(d8, touching + e), hn::Zero(d8)));  // touched before

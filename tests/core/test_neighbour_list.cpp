@@ -404,3 +404,24 @@ TEST_CASE("cell order of a wide lattice goes band by band, each band in z, y, x 
   }
   CHECK(farthest < static_cast<std::size_t>(nx * ny) / 2);
 }
+
+TEST_CASE("common radius: the one radius of all balls at the build, else 0", "[unit][neighbour]") {
+  // The pair filter reads no radius per entry when common_radius() > 0, so it must be exactly the
+  // radius of every ball, and 0 as soon as one ball differs (by a single bit) or none is built.
+  const double r0 = 0.0035;
+  std::mt19937_64 rng(41);
+  ParticleStore p = random_particles(rng, 200, 20.0 * r0, r0);
+  NeighbourList nl(0.0005);
+  CHECK(nl.common_radius() == 0.0);
+  for (double& r : p.radius) r = r0;
+  nl.build(p);
+  CHECK(nl.common_radius() == r0);
+  p.radius[123] = std::nextafter(r0, 1.0);
+  nl.build(p);
+  CHECK(nl.common_radius() == 0.0);
+  p.radius[123] = r0;
+  nl.build(p);
+  CHECK(nl.common_radius() == r0);
+  nl.build(ParticleStore{});
+  CHECK(nl.common_radius() == 0.0);
+}
