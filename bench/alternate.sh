@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Two builds of pressdem on one benchmark, run by run in alternation (A, B, A, B, ...), so that the
+# Two builds of pressdem on one benchmark, run by run in alternation (A, B, B, A, A, B, ...), so that the
 # machine's minute-to-minute changes of speed fall on both alike (docs/performance.md, "How to run them").
 #
 # usage: bench/alternate.sh ROUNDS BUILD_A BUILD_B BENCH [ARGS...]
@@ -48,8 +48,15 @@ print("%.2f" % (1e9 / json.loads(first)["particle_steps_per_s"]))'
 results=$(mktemp)
 trap 'rm -f "$results"' EXIT
 for ((r = 1; r <= rounds; ++r)); do
-  ta=$(ns_of_run "$a" "$@")
-  tb=$(ns_of_run "$b" "$@")
+  # A then B in odd rounds, B then A in even ones: the second run of a pair is often a few per cent
+  # slower on this host (identical builds gave B / A 1.02 to 1.05 in A-B order), which ABBA cancels.
+  if ((r % 2)); then
+    ta=$(ns_of_run "$a" "$@")
+    tb=$(ns_of_run "$b" "$@")
+  else
+    tb=$(ns_of_run "$b" "$@")
+    ta=$(ns_of_run "$a" "$@")
+  fi
   echo "$ta $tb" >> "$results"
   awk -v r="$r" -v ta="$ta" -v tb="$tb" 'BEGIN { printf "round %d: A %.1f ns, B %.1f ns, B / A %.3f\n", r, ta, tb, tb / ta }'
 done
