@@ -28,6 +28,11 @@ if(DEM_SANITIZE)
   add_link_options(-fsanitize=${DEM_SANITIZE})
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# g++ 12 at -O3 reports overlapping copies inside std::string's operator+ ("'" + text) that cannot
+# happen (GCC bug 105651); the warning is off for g++ 12 only, whose builds would print it for io/.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -28,7 +28,7 @@ static int ends_with(const char* s, const char* tail) {
 
 int rename(const char* from, const char* to) {
   static int (*real)(const char*, const char*) = NULL;
-  if (!real) real = (int (*)(const char*, const char*))dlsym(RTLD_NEXT, "rename");
+  if (!real) *(void**)(&real) = dlsym(RTLD_NEXT, "rename");  /* POSIX: stored through a void pointer */
   const int r = real(from, to);
   if (r != 0 || !(ends_with(to, "/checkpoint.bin") || strcmp(to, "checkpoint.bin") == 0)) return r;
   ++count;
