@@ -42,35 +42,34 @@ struct ExtraHistoryLanes {
   /// one by one. Copies only, so every way gives the same lanes.
   template <int Width>
   void gather_from(const double* __restrict extra, const std::uint32_t* entry, int count) noexcept {
-    int k = 0;
-    for (const int n = static_cast<int>(hn::Lanes(lanes::Doubles())); k + n <= count; k += n) {
-      if (!consecutive(entry + k)) continue_one_by_one<Width, true>(extra, entry, k, k + n);
-      else copy_block<Width, true>(const_cast<double*>(extra) + std::size_t{Width} * entry[k], k);
-    }
-    continue_one_by_one<Width, true>(extra, entry, k, count);
+    copy<Width, true>(extra, entry, count);
   }
   /// The same back: lanes 0 .. count - 1 into the entries' history.
   template <int Width>
   void scatter_to(double* __restrict extra, const std::uint32_t* entry, int count) noexcept {
-    int k = 0;
-    for (const int n = static_cast<int>(hn::Lanes(lanes::Doubles())); k + n <= count; k += n) {
-      if (!consecutive(entry + k)) continue_one_by_one<Width, false>(extra, entry, k, k + n);
-      else copy_block<Width, false>(extra + std::size_t{Width} * entry[k], k);
-    }
-    continue_one_by_one<Width, false>(extra, entry, k, count);
+    copy<Width, false>(extra, entry, count);
   }
 
  private:
-  /// Whether the N entries from `entry` on follow each other.
-  static bool consecutive(const std::uint32_t* entry) noexcept {
-    const lanes::Uint32s du;
-    return hn::AllTrue(du, hn::Eq(hn::LoadU(du, entry), hn::Iota(du, entry[0])));
-  }
-  /// Lanes k .. k + N - 1 from (In) or into the Width N doubles at block, entry after entry.
-  template <int Width, bool In>
-  void copy_block(double* block, int k) noexcept {
+  /// Lanes 0 .. count - 1 from (In) or into the entries' history at extra.
+  template <int Width, bool In, class Pointer>
+  void copy(Pointer extra, const std::uint32_t* entry, int count) noexcept {
     static_assert(Width >= 1 && Width <= 4);
     const lanes::Doubles d;
+    const lanes::Uint32s du;
+    const int n = static_cast<int>(hn::Lanes(d));
+    int k = 0;
+    for (; k + n <= count; k += n) {
+      if (hn::AllTrue(du, hn::Eq(hn::LoadU(du, entry + k), hn::Iota(du, entry[k]))))
+        copy_block<Width, In>(d, extra + std::size_t{Width} * entry[k], k);
+      else
+        copy_one_by_one<Width, In>(extra, entry, k, k + n);
+    }
+    copy_one_by_one<Width, In>(extra, entry, k, count);
+  }
+  /// Lanes k .. k + N - 1 from (In) or into the Width N doubles at block, entry after entry.
+  template <int Width, bool In, class Pointer>
+  void copy_block(lanes::Doubles d, Pointer block, int k) noexcept {
     hn::Vec<lanes::Doubles> a, b, c, e;
     if constexpr (In) {
       if constexpr (Width == 1) a = hn::LoadU(d, block);
@@ -94,7 +93,7 @@ struct ExtraHistoryLanes {
   }
   /// Lanes begin .. end - 1 one by one.
   template <int Width, bool In, class Pointer>
-  void continue_one_by_one(Pointer extra, const std::uint32_t* entry, int begin, int end) noexcept {
+  void copy_one_by_one(Pointer extra, const std::uint32_t* entry, int begin, int end) noexcept {
     for (int k = begin; k < end; ++k)
       for (int c = 0; c < Width; ++c) {
         if constexpr (In) history[c][k] = extra[std::size_t{Width} * entry[k] + c];

@@ -11,6 +11,7 @@
 
 #include "batch_test_laws.hpp"
 
+#include "physics/extra_history_lanes.hpp"
 #include "physics/pair_batch.hpp"
 #include "physics/wall_batch.hpp"
 
@@ -207,6 +208,50 @@ TEST_CASE("the batch completion gives the same lanes with and without its gather
                                 &PairBatch::sx, &PairBatch::sy, &PairBatch::sz})
         CHECK((gathered.*member)[k] == (plain.*member)[k]);
     }
+  }
+}
+
+template <int Width>
+void check_extra_history_copy(const std::vector<std::uint32_t>& entries, int lanes) {
+  std::mt19937_64 rng(Width);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> extra(Width * std::size_t{2600});  // entries below 40 x 64
+  for (double& value : extra) value = u(rng);
+  ExtraHistoryLanes<PairBatch::kSize> into;
+  into.gather_from<Width>(extra.data(), entries.data(), lanes);
+  std::vector<double> back(extra.size(), 0.0);
+  into.scatter_to<Width>(back.data(), entries.data(), lanes);
+  for (int k = 0; k < lanes; ++k)
+    for (int c = 0; c < Width; ++c) {
+      CHECK(into.history[c][k] == extra[Width * std::size_t{entries[k]} + c]);
+      CHECK(back[Width * std::size_t{entries[k]} + c] == extra[Width * std::size_t{entries[k]} + c]);
+    }
+  // Nothing else written: the entries not in the batch stay zero.
+  std::size_t written = 0;
+  for (double value : back) written += value != 0.0;
+  CHECK(written == std::size_t{Width} * static_cast<std::size_t>(lanes));
+}
+
+TEST_CASE("the extra history moves between entries and lanes alike by blocks and one by one", "[unit][contact]") {
+  // ExtraHistoryLanes copies N lanes of consecutive entries by one interleaved load or store and
+  // the others one by one: a batch of consecutive runs (long, short, a gap of one), random entries
+  // and the tail, for each width a law can keep (1 .. kMaxExtraHistory).
+  const bool consecutive_runs = GENERATE(false, true);
+  CAPTURE(consecutive_runs);
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<std::uint32_t> entry(0, 39);
+  std::vector<std::uint32_t> entries(PairBatch::kSize);
+  std::uint32_t next = 40;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    if (consecutive_runs) next += (k == 20 || k == 37) ? 2 : 1;  // runs broken at lanes 20 and 37
+    entries[k] = consecutive_runs ? next : static_cast<std::uint32_t>(40 * k + entry(rng));
+  }
+  for (int lanes : {PairBatch::kSize, 61, 8, 3}) {
+    INFO(lanes << " lanes");
+    check_extra_history_copy<1>(entries, lanes);
+    check_extra_history_copy<2>(entries, lanes);
+    check_extra_history_copy<3>(entries, lanes);
+    check_extra_history_copy<4>(entries, lanes);
   }
 }
 
