@@ -4,6 +4,7 @@
 /// contact models for tension", Granular Matter 10, 235-246 (its non-cohesive branch), with the
 /// linear law's tangential spring, Coulomb cap and dashpots. Its largest overlap is the contact's
 /// extra history (ARCHITECTURE.md §2).
+#include <algorithm>
 #include <string_view>
 
 #include "physics/contact_law.hpp"
@@ -55,7 +56,7 @@ struct HystereticLinearLaw : LinearContactLaw {
     const double k2 = unloading_stiffness_at(largest, c.effective_radius);
     const double plastic_overlap = (1.0 - kn / k2) * largest;  // delta0 (m)
     const double elastic = k2 * (c.overlap - plastic_overlap);
-    const double spring_n = loading ? kn * c.overlap : (elastic > 0.0 ? elastic : 0.0);
+    const double spring_n = loading ? kn * c.overlap : 0.5 * (elastic + std::abs(elastic));  // max(elastic, 0)
     c.h0 = largest;
     c.dissipated = plastic_work(largest, k2) - plastic_work(largest_before, unloading_stiffness_at(largest_before, c.effective_radius));
     double ct;
