@@ -193,6 +193,9 @@ struct alignas(kThreadScratchAlignment) PairBatch {
       sy[k] *= rescale;
       sz[k] *= rescale;
     }
+    // The law's extra history lanes are another object than the batch's, which g++ cannot prove (it
+    // would test every pair of arrays at run time, beyond its limit of ten): no lane depends on another.
+#pragma GCC ivdep
     for (int k = 0; k < count; ++k) {
       [[maybe_unused]] Law paired;
       const Law& law = lane_law(uniform, table, kind[k], paired);

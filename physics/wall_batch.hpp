@@ -75,6 +75,9 @@ struct alignas(kThreadScratchAlignment) WallBatch {
                 [[maybe_unused]] ExtraLanesOf<Law, kSize>* __restrict__ extra = nullptr,
                 [[maybe_unused]] const ContactParameters* __restrict__ table = nullptr) noexcept {
     const Law uniform{parameters};  // a local law cannot alias the lanes: the loop vectorises
+    // The law's extra history lanes are another object than the batch's, which g++ cannot prove (it
+    // would test every pair of arrays at run time, beyond its limit of ten): no lane depends on another.
+#pragma GCC ivdep
     for (int k = 0; k < count; ++k) {
       [[maybe_unused]] Law paired;
       const Law& law = lane_law(uniform, table, kind[k], paired);
