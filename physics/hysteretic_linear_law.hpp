@@ -4,7 +4,7 @@
 /// contact models for tension", Granular Matter 10, 235-246 (its non-cohesive branch), with the
 /// linear law's tangential spring, Coulomb cap and dashpots. Its largest overlap is the contact's
 /// extra history (ARCHITECTURE.md §2).
-#include <algorithm>
+#include <cmath>
 #include <string_view>
 
 #include "physics/contact_law.hpp"
