@@ -23,6 +23,7 @@ void finish_block_as(EngineState& engine, std::size_t block, bool kick);
 struct DampingModel {
   std::string_view name;
   void (*finish_block)(EngineState& engine, std::size_t block, bool kick) = nullptr;  ///< finish_block_as<Model>
+  bool reads_dashpots = false;  ///< Model::kReadsDashpots: its finish reads the dashpot sums and clears them
 
   bool operator==(const DampingModel& other) const noexcept { return name == other.name; }
 
@@ -31,8 +32,8 @@ struct DampingModel {
   static const DampingModel none, local, viscous;
 };
 
-inline constexpr DampingModel DampingModel::none{"none", &finish_block_as<NoDamping>};
-inline constexpr DampingModel DampingModel::local{"local", &finish_block_as<LocalDamping>};
-inline constexpr DampingModel DampingModel::viscous{"viscous", &finish_block_as<ViscousDamping>};
+inline constexpr DampingModel DampingModel::none{"none", &finish_block_as<NoDamping>, false};
+inline constexpr DampingModel DampingModel::local{"local", &finish_block_as<LocalDamping>, false};
+inline constexpr DampingModel DampingModel::viscous{"viscous", &finish_block_as<ViscousDamping>, true};
 
 }  // namespace pressdem

@@ -34,15 +34,14 @@ struct Sums {
 /// damping, with Kick the second half kick v += dt/2 F/m, the sums into s.
 template <class Model, bool Kick, class D>
 void finish_lanes(D d, const Model& model, const EngineState& engine, const PlainBalls& b, std::size_t i,
-                  const lanes::Spreader<D>& spread, const lanes::Flat<D>& gravity, Sums<D>& s) noexcept {
+                  const lanes::Spreader<D>& spread, const lanes::Flat<D>& gravity, double* dashpot_f,
+                  double* dashpot_t, Sums<D>& s) noexcept {
   using V = hn::Vec<D>;
   const hn::Rebind<std::uint32_t, D> du;
   const hn::Rebind<std::int32_t, D> di;
   const std::size_t n = hn::Lanes(d);
   const double dt = engine.config.dt;
   const std::uint32_t* const record = engine.records.offset.data();
-  double* const dashpot_f = Model::kReadsDashpots ? const_cast<double*>(engine.dashpot_force.front().data()) : nullptr;
-  double* const dashpot_t = Model::kReadsDashpots ? const_cast<double*>(engine.dashpot_torque.front().data()) : nullptr;
   auto set = [d](double value) { return hn::Set(d, value); };
   const std::size_t c0 = 3 * i;
   const V m_n = hn::LoadU(d, b.mass + i), im_n = hn::LoadU(d, b.inv_mass + i), ii_n = hn::LoadU(d, b.inv_inertia + i);
@@ -111,8 +110,12 @@ void finish_balls(EngineState& engine, std::size_t begin, std::size_t end, Block
   Sums<lanes::Doubles> s(d);
   Sums<hn::CappedTag<double, 1>> s1(d1);
   std::size_t i = begin;
-  for (; i + hn::Lanes(d) <= end; i += hn::Lanes(d)) finish_lanes<Model, Kick>(d, model, engine, b, i, spread, gravity, s);
-  for (; i < end; ++i) finish_lanes<Model, Kick>(d1, model, engine, b, i, spread1, gravity1, s1);
+  // The dashpot sums (viscous model): read, then cleared for the next step's contacts.
+  double* const dashpot_f = Model::kReadsDashpots ? engine.dashpot_force.front().data() : nullptr;
+  double* const dashpot_t = Model::kReadsDashpots ? engine.dashpot_torque.front().data() : nullptr;
+  for (; i + hn::Lanes(d) <= end; i += hn::Lanes(d))
+    finish_lanes<Model, Kick>(d, model, engine, b, i, spread, gravity, dashpot_f, dashpot_t, s);
+  for (; i < end; ++i) finish_lanes<Model, Kick>(d1, model, engine, b, i, spread1, gravity1, dashpot_f, dashpot_t, s1);
   sums.kinetic_t = lanes::sum_of_lanes(s.kinetic_t) + hn::GetLane(s1.kinetic_t);
   sums.kinetic_r = lanes::sum_of_lanes(s.kinetic_r) + hn::GetLane(s1.kinetic_r);
   sums.damp_back = lanes::sum_of_lanes(s.damp_back) + hn::GetLane(s1.damp_back);
@@ -147,7 +150,7 @@ void finish_block_as(EngineState& engine, std::size_t b, bool kick) {
 /// Model: the model's policy type (physics/no_damping.hpp describes what it provides).
 template <class Model>
 DampingModel damping_model_of() noexcept {
-  return {Model::kName, &finish_block_as<Model>};
+  return {Model::kName, &finish_block_as<Model>, Model::kReadsDashpots};
 }
 
 }  // namespace pressdem

@@ -105,15 +105,15 @@ void kick_drift_and_measure(EngineState& engine) {
   const bool built = engine.neighbours.reference_position.size() == n;
   engine.position_sums.assign(blocks, PositionSums{});
   // The step's forces are summed from zero: wall contacts (of the balls with candidates only), pairs, gather.
-  // The dashpot sums start the step at zero: a finish that reads them clears them after (the viscous
-  // model, physics/finish_loop.hpp), so that only new balls and the other models' steps need zeros here.
+  // The dashpot sums start the step at zero: a model whose finish reads them clears them after
+  // (DampingModel::reads_dashpots, physics/finish_loop.hpp), and new balls get zeros by the resize;
+  // under the other models they are zeroed here.
   const bool viscous = engine.config.wall_contact.viscous_ratio > 0.0 || engine.config.particle_contact.viscous_ratio > 0.0;
-  const bool cleared = engine.config.damping == DampingModel::viscous && engine.dashpot_force.size() == n;
   if (viscous) {
     engine.dashpot_force.resize(n, Vec3::Zero());
     engine.dashpot_torque.resize(n, Vec3::Zero());
   }
-  const bool fill = viscous && !cleared;
+  const bool fill = viscous && !engine.config.damping.reads_dashpots;
   // Thread t drifts the blocks of its share, whose wall contacts it takes and which it finishes
   // (compute_forces_and_finish): their lines stay in its core's caches.
 #pragma omp parallel
