@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/axis_distance.hpp"
 #include "geometry/surface_point.hpp"
 
 namespace pressdem {
@@ -18,8 +19,9 @@ struct AnnularDisc {
   double r_out = 0.030;  ///< outer radius (m), > r_in
   int facing = -1;       ///< +1: free side z > z_c; -1: free side z < z_c
 
-  SurfacePoint closest(const Vec3& p) const noexcept {
-    const double r = std::hypot(p.x(), p.y());
+  SurfacePoint closest(const Vec3& p) const noexcept { return closest(p, exact_axis_distance(p)); }
+  /// The closest point of p, whose distance from the axis is r (m).
+  SurfacePoint closest(const Vec3& p, double r) const noexcept {
     const double ex = r > 0.0 ? p.x() / r : 1.0, ey = r > 0.0 ? p.y() / r : 0.0;
     const double rho = std::clamp(r, r_in, r_out);
     const Vec3 n = facing * Vec3::UnitZ();
@@ -39,7 +41,7 @@ struct AnnularDisc {
   double signed_distance(const Vec3& p) const noexcept { return closest(p).distance; }
   template <class Emit>
   void query(const Vec3& p, double reach, Emit&& emit) const {
-    const SurfacePoint s = closest(p);
+    const SurfacePoint s = closest(p, axis_distance(p));
     if (s.distance < reach) emit(static_cast<const SurfacePoint&>(s));
   }
   /// Largest distance of the surface from the axis (m).

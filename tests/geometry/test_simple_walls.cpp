@@ -2,6 +2,9 @@
 // reference geometry (ARCHITECTURE.md §4): casing radius 30 mm, shaft radius 15 mm, cover at z = 0.35.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "geometry/annular_disc.hpp"
 #include "geometry/casing.hpp"
 #include "geometry/shaft.hpp"
@@ -58,9 +61,14 @@ void check_against(const Wall& wall, const std::vector<Patch>& patches, Inside i
     if (std::abs(sp.distance) > 1e-9) REQUIRE((sp.normal - (p - sp.point) / sp.distance).norm() < 1e-9);
     REQUIRE(wall.signed_distance(p) == sp.distance);
     int n = 0;
+    // query() takes the axis distance as sqrt(x^2 + y^2), closest() as std::hypot: an ulp of the
+    // radius apart (geometry/axis_distance.hpp), and then each distance rounded once more.
+    const double round_off = 2.0 * std::numeric_limits<double>::epsilon() * (p.norm() + std::abs(sp.distance));
     wall.query(p, 0.004, [&](const SurfacePoint& s) {
       ++n;
-      REQUIRE(s.distance == sp.distance);
+      REQUIRE(std::abs(s.distance - sp.distance) <= round_off);
+      REQUIRE((s.point - sp.point).norm() <= 1e-15);
+      REQUIRE((s.normal - sp.normal).norm() <= 1e-14);
     });
     REQUIRE(n == (sp.distance < 0.004 ? 1 : 0));
   }
