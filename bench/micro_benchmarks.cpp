@@ -1,6 +1,7 @@
 /// Google Benchmark micro-benchmarks: neighbour-list build and one full time step on the bed, and the
 /// contact law alone on 64 bed-like contacts, as a vectorised batch (the pair loop's kernel) and one
-/// contact at a time (the wall loop's call); and the machine's own gain from a second thread, on a
+/// contact at a time (the wall loop's call); the worm's contact query on points where the press's
+/// balls meet it; and the machine's own gain from a second thread, on a
 /// streaming loop and on the batch kernel, and the price of one cache line moving between the two
 /// cores, to read the engine's 1-to-2-thread speed-up against.
 #include <benchmark/benchmark.h>
@@ -9,10 +10,13 @@
 #include <sched.h>
 
 #include <atomic>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
 #include "bench/bed_scene.hpp"
+#include "geometry/worm.hpp"
 #include "physics/pair_batch.hpp"
 
 namespace {
@@ -153,6 +157,42 @@ void scalar_contact_law(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(contacts.size()));
 }
 BENCHMARK(scalar_contact_law);
+
+/// Worm::contacts of the 2 mm press's worm (configs/press_2mm.yaml: one section, pitch 50 mm, 90 deg
+/// thick, left-handed) for ball centres as the wall loop asks it: 4096 points of the channel between
+/// 0 and 1.5 mm from the surface (a ball's radius and the skin), reach 1 mm (the radius): most
+/// touch one face, some none. Items: queries.
+void worm_query(benchmark::State& state) {
+  using namespace pressdem;
+  WormSpec spec;
+  spec.tip_radius = 0.030;
+  WormSection section;
+  section.length = 0.300;
+  section.pitch = 0.050;
+  section.thickness_angle = std::numbers::pi / 2.0;
+  section.root_radius = 0.015;
+  section.hand = -1;
+  spec.sections.push_back(section);
+  const Worm worm(spec);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> radius(0.016, 0.029), angle(-std::numbers::pi, std::numbers::pi),
+      height(0.002, 0.298);
+  std::vector<Vec3> points;
+  while (points.size() < 4096) {
+    const double r = radius(rng), a = angle(rng);
+    const Vec3 p(r * std::cos(a), r * std::sin(a), height(rng));
+    const double d = worm.closest(p).distance;
+    if (d > 0.0 && d < 0.0015) points.push_back(p);
+  }
+  SurfacePoint found[4];
+  for (auto _ : state) {
+    int contacts = 0;
+    for (const Vec3& p : points) contacts += worm.contacts(p, 0.001, found);
+    benchmark::DoNotOptimize(contacts);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(points.size()));
+}
+BENCHMARK(worm_query);
 
 }  // namespace
 

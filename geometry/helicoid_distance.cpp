@@ -11,8 +11,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kMaxIterations = 100;
 }  // namespace
 
-WellProfile::WellProfile(double r, double r_root, double r_tip, double c) noexcept
-    : r_(r), r2_(r * r), r_root_(r_root), r_tip_(r_tip), c2_(c * c) {
+WellProfile::WellProfile(double r, double r_root, double r_tip, double c) noexcept : WellCurve(r, r_root, r_tip, c) {
   // Breakpoints of h on [0, pi] (see the header): tip clamped on [0, uR], unclamped on [uR, uc]
   // (convex while cos 2u > -c^2/r^2), root clamped on [uc, pi] (convex while cos u > -c^2/(r r_root)).
   uc_ = r > r_root ? std::acos(r_root / r) : 0.0;
@@ -23,9 +22,7 @@ WellProfile::WellProfile(double r, double r_root, double r_tip, double c) noexce
   merged_ = a1_ >= uc_;
 }
 
-void WellProfile::eval(double u, double s, Eval& e) const noexcept { eval_sc(u, std::sin(u), std::cos(u), s, e); }
-
-void WellProfile::candidate_sc(double s, double u, double su, double cu, int end, Minimum& best) const noexcept {
+void WellCurve::candidate_sc(double s, double u, double su, double cu, int end, Minimum& best) const noexcept {
   const double w = r_ * cu;
   const double du = u - s;
   double rho, d2;
@@ -50,7 +47,7 @@ void WellProfile::candidate_sc(double s, double u, double su, double cu, int end
   best.end = end;
 }
 
-void WellProfile::eval_sc(double u, double su, double cu, double s, Eval& e) const noexcept {
+void WellCurve::eval_sc(double u, double su, double cu, double s, Eval& e) const noexcept {
   const double w = r_ * cu;
   const double du = u - s;
   double h, hpp, rho;
@@ -69,7 +66,7 @@ void WellProfile::eval_sc(double u, double su, double cu, double s, Eval& e) con
   e.d2 = hpp + 2.0 * c2_;
 }
 
-double WellProfile::derivative(double u, double s) const noexcept {
+double WellCurve::derivative(double u, double s) const noexcept {
   const double su = std::sin(u), cu = std::cos(u);
   const double rho = std::clamp(r_ * cu, r_root_, r_tip_);
   return 2.0 * r_ * rho * su + 2.0 * c2_ * (u - s);
@@ -84,7 +81,7 @@ double WellProfile::profile_h(double u) const noexcept {
   return dx * dx + dy * dy;
 }
 
-double WellProfile::distance2(double u, double s, double& rho) const noexcept {
+double WellCurve::distance2(double u, double s, double& rho) const noexcept {
   const double su = std::sin(u), cu = std::cos(u);
   const double w = r_ * cu;
   const double du = u - s;
@@ -97,7 +94,7 @@ double WellProfile::distance2(double u, double s, double& rho) const noexcept {
   return dx * dx + dy * dy + c2_ * du * du;
 }
 
-void WellProfile::fill(double u, double s, Minimum& m, int end) const noexcept {
+void WellCurve::fill(double u, double s, Minimum& m, int end) const noexcept {
   const double su = std::sin(u), cu = std::cos(u);
   const double w = r_ * cu;
   const double du = u - s;
@@ -123,7 +120,7 @@ bool WellProfile::in_concave_zone(double u) const noexcept {
   return !merged_ && a > a1_ && a < uc_;
 }
 
-void WellProfile::point_candidate(double s, double u, int end, Minimum& best) const noexcept {
+void WellCurve::point_candidate(double s, double u, int end, Minimum& best) const noexcept {
   if (c2_ * (u - s) * (u - s) >= best.d2) return;
   double rho;
   const double d2 = distance2(u, s, rho);
@@ -151,10 +148,7 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
     point_candidate(s, lo0, end_lo, best);
     return;
   }
-  // D is convex here, D' increases: Newton safeguarded by a bracket [lo, hi] whose end signs are
-  // learnt lazily (an end is evaluated only when Newton wants to leave through it).
-  double lo = lo0, hi = hi0;
-  bool lo_known = false, hi_known = false;
+  // D is convex here, D' increases.
   double u;
   if (lo0 <= 0.0 && hi0 >= 0.0) {
     // Root of the derivative linearised at u = 0.
@@ -163,7 +157,19 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
   } else {
     u = std::clamp(s, lo0, hi0);
   }
-  if (!(u > lo && u < hi)) u = 0.5 * (lo + hi);
+  newton(s, lo0, hi0, false, false, end_lo, end_hi, u, best);
+}
+
+bool WellCurve::newton(double s, double lo0, double hi0, bool lo_open, bool hi_open, int end_lo, int end_hi, double u,
+                       Minimum& best) const noexcept {
+  // Each test against an open end is decided by its bound (lo0 lies above the true end, hi0 below
+  // it) where the bound decides it as the end would; a bisection needs the end's value.
+  double lo = lo0, hi = hi0;
+  bool lo_known = false, hi_known = false;
+  if (!(u > lo && u < hi)) {
+    if (lo_open || hi_open) return false;
+    u = 0.5 * (lo + hi);
+  }
   Eval e{};
   double su = 0.0, cu = 1.0, u_eval = u;
   for (int it = 0; it < kMaxIterations; ++it) {
@@ -174,31 +180,43 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
     if (e.d1 < 0.0) {
       lo = u;
       lo_known = true;
+      lo_open = false;
     } else if (e.d1 > 0.0) {
       hi = u;
       hi_known = true;
+      hi_open = false;
     } else {
       break;
     }
+    if (!(e.d2 > 0.0) && (e.d1 < 0.0 ? hi_open : lo_open)) return false;
     double next = e.d2 > 0.0 ? u - e.d1 / e.d2 : (e.d1 < 0.0 ? hi : lo);
     if (next >= hi && !hi_known) {
+      if (hi_open) return false;
       if (derivative(hi0, s) <= 0.0) {
         point_candidate(s, hi0, end_hi, best);
-        return;
+        return true;
       }
       hi_known = true;
     } else if (next <= lo && !lo_known) {
+      if (lo_open) return false;
       if (derivative(lo0, s) >= 0.0) {
         point_candidate(s, lo0, end_lo, best);
-        return;
+        return true;
       }
       lo_known = true;
     }
     const bool newton = next > lo && next < hi;
-    if (!newton) next = 0.5 * (lo + hi);
+    if (!newton) {
+      if (lo_open || hi_open) return false;
+      next = 0.5 * (lo + hi);
+    }
     const double step = next - u;
     u = next;
-    if ((newton && std::abs(step) < 1e-8) || hi - lo < 1e-15) break;
+    if (newton && std::abs(step) < 1e-8) break;
+    if (hi - lo < 1e-15) {
+      if (lo_open || hi_open) return false;
+      break;
+    }
   }
   // Final point: the sine and cosine of the last evaluation turned by the last step (a Newton step
   // below 1e-8 rad: the rotation is exact to O(step^3)); recomputed after any longer move.
@@ -209,16 +227,17 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
   } else {
     candidate_sc(s, u, std::sin(u), std::cos(u), 0, best);
   }
+  return true;
 }
 
-void WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
-  if (ul > uh) return;
+bool WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
+  if (ul > uh) return true;
   // Bound over all u: h(u) >= r^2 sin^2 u >= r^2 min(1, (2u/pi)^2) (distance to the line of the radial
   // segment), so D >= min(a b / (a + b) s^2, r^2) with a = 4 r^2 / pi^2, b = c^2.  Prunes faces far
   // from the point before any trigonometry.
   const double a = r2_ * (4.0 / (kPi * kPi));
   const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
-  if (bound >= best.d2) return;
+  if (bound >= best.d2) return true;
   if (merged_) {
     convex_piece(s, -up_, up_, ul, uh, best);
   } else {
@@ -234,6 +253,56 @@ void WellProfile::minimize(double s, double ul, double uh, Minimum& best) const 
   // Ends of the interval that fall in a concave zone are the only other candidates there.
   if (in_concave_zone(ul)) point_candidate(s, ul, -1, best);
   if (uh != ul && in_concave_zone(uh)) point_candidate(s, uh, 1, best);
+  return true;
+}
+
+}  // namespace pressdem::helicoid
+
+namespace pressdem::helicoid {
+
+ChannelWell::ChannelWell(double r, double r_root, double r_tip, double c) noexcept : WellCurve(r, r_root, r_tip, c) {
+  // WellProfile's central piece is [-a1, a1] or [-up, up], a1 = min(uq, uc) (r <= r_tip), with
+  // uq = acos(-c^2/r^2) / 2 >= pi/4, uc = acos(r_root/r) >= sqrt(2 (1 - r_root/r)) (cos y >= 1 - y^2/2)
+  // and up = acos(-x) = pi/2 + asin(x) <= pi/2 (1 + x), x = c^2 / (r r_root) (asin is convex).
+  // The margins cover the rounding of acos and of these bounds; near the root radius (where acos
+  // is ill-conditioned) and where up nears pi the channel search stays off.
+  const double rho = r_root / r, x = c2_ / (r * r_root);
+  if (!(r > r_root && r <= r_tip && 1.0 - rho >= 1e-3 && x <= 0.99)) return;
+  inner_ = (1.0 - 1e-6) * std::min(0.25 * kPi, std::sqrt(2.0 * (1.0 - rho)));
+  outer_ = (1.0 + 1e-6) * 0.5 * kPi * (1.0 + x);
+}
+
+bool ChannelWell::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
+  // WellProfile::minimize step by step, where its outcome does not depend on the breakpoints.
+  if (ul > uh) return true;
+  const double a = r2_ * (4.0 / (kPi * kPi));
+  const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
+  if (bound >= best.d2) return true;
+  if (!(inner_ > 0.0)) return false;
+  if (ul >= outer_ || uh <= -outer_) {  // the window lies past every convex piece, in a concave zone
+    point_candidate(s, ul, -1, best);
+    if (uh != ul) point_candidate(s, uh, 1, best);
+    return true;
+  }
+  // The root-clamped pieces start at h = r^2 - r_root^2 (pruned at that bound), and the window's far
+  // end, in a concave zone, lies c |far - s| or more away: neither can lower best.
+  if (!(std::abs(s) < inner_ && r2_ - r_root_ * r_root_ >= best.d2)) return false;
+  double lo0, hi0, far;
+  bool lo_open, hi_open;
+  int end_lo, end_hi;
+  if (ul <= -outer_ && uh >= 0.0 && uh < inner_) {  // from the point's height down past the piece
+    lo0 = -inner_, hi0 = uh, far = ul, lo_open = true, hi_open = false, end_lo = 0, end_hi = 1;
+  } else if (uh >= outer_ && ul <= 0.0 && ul > -inner_) {  // from the point's height up past the piece
+    lo0 = ul, hi0 = inner_, far = uh, lo_open = false, hi_open = true, end_lo = -1, end_hi = 0;
+  } else {
+    return false;
+  }
+  if (c2_ * (far - s) * (far - s) < best.d2) return false;
+  // convex_piece on the central piece: r lies on the face (h = 0 at u = 0), |s| < inner.
+  const double gap = s < lo0 ? lo0 - s : (s > hi0 ? s - hi0 : 0.0);
+  if (c2_ * gap * gap >= best.d2) return true;
+  const double rho0 = std::clamp(r_, r_root_, r_tip_);
+  return newton(s, lo0, hi0, lo_open, hi_open, end_lo, end_hi, c2_ * s / (r_ * rho0 + c2_), best);
 }
 
 }  // namespace pressdem::helicoid

@@ -11,6 +11,10 @@ namespace pressdem {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/// Turns per radian: the turn (well) of an angle is taken as a product, not a division, which would
+/// cost more than the rest of a well's arithmetic; the two differ only within an ulp of a whole or
+/// half turn, where either turn holds the same closest point.
+constexpr double kTurnsPerRadian = 1.0 / kTwoPi;
 
 void require(bool ok, const char* field, const char* what) {
   if (!ok) throw std::invalid_argument(std::string("ThreadSpec.") + field + ": " + what);
@@ -54,7 +58,7 @@ bool ThreadSolid::in_band(const ThreadLocal& L) const noexcept {
   if (L.zeta < c * t_start) return false;
   if (!spec.end_face && L.zeta > 0.0) return false;
   // Smallest front-face parameter at or above the point's height on the point's angle.
-  const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) / kTwoPi);
+  const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) * kTurnsPerRadian);
   if (w - L.tau > beta) return false;
   return !spec.end_face || w <= 0.0;
 }
@@ -67,13 +71,14 @@ helicoid::WellProfile ThreadSolid::profile(const ThreadLocal& L) const noexcept 
   return helicoid::WellProfile(L.r, spec.root_radius, spec.tip_radius, c);
 }
 
-FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta,
-                              double lo, double hi, int clip_lo, int clip_hi, double limit2) const noexcept {
-  FaceHit hit;
+template <class Profile>
+bool ThreadSolid::face_min_with(const Profile& wp, const ThreadLocal& L, int face, double delta, double lo, double hi,
+                                int clip_lo, int clip_hi, double limit2, FaceHit& hit) const noexcept {
+  hit = FaceHit{};
   hit.face = face;
-  if (!(lo <= hi)) return hit;
+  if (!(lo <= hi)) return true;
   const double tf = L.tau + delta;
-  const long k0 = std::lround((lo - L.phi) / kTwoPi), k1 = std::lround((hi - L.phi) / kTwoPi);
+  const long k0 = std::lround((lo - L.phi) * kTurnsPerRadian), k1 = std::lround((hi - L.phi) * kTurnsPerRadian);
   helicoid::Minimum best;
   best.d2 = limit2;
   double best_w = 0.0;
@@ -86,7 +91,7 @@ FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal
     if (!uh_is_hi) uh = kPi;
     if (ul > uh) continue;
     const double before = best.d2;
-    wp.minimize(tf - w, ul, uh, best);
+    if (!wp.minimize(tf - w, ul, uh, best)) return false;
     if (best.d2 < before) {
       found = true;
       best_w = w;
@@ -94,7 +99,7 @@ FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal
       at_hi = best.end == 1 && uh_is_hi;
     }
   }
-  if (!found) return hit;
+  if (!found) return true;
   const double t = best_w + best.u;
   const double ct = L.cos_phi * best.cos_u - L.sin_phi * best.sin_u;
   const double st = L.sin_phi * best.cos_u + L.cos_phi * best.sin_u;
@@ -105,6 +110,13 @@ FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal
   if (face != 0) hit.n = -hit.n;
   hit.clip = at_lo ? clip_lo : (at_hi ? clip_hi : FaceHit::kNone);
   hit.edge = best.rho_clamped || hit.clip != FaceHit::kNone;
+  return true;
+}
+
+FaceHit ThreadSolid::face_min(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta, double lo,
+                              double hi, int clip_lo, int clip_hi, double limit2) const noexcept {
+  FaceHit hit;
+  face_min_with(wp, L, face, delta, lo, hi, clip_lo, clip_hi, limit2, hit);
   return hit;
 }
 
@@ -114,7 +126,7 @@ FaceHit ThreadSolid::face_window(const helicoid::WellProfile& wp, const ThreadLo
   // horizontal part of D is smallest at a well centre), so a window of at most one turn suffices.
   const double tf = L.tau + delta;
   const double tc = std::clamp(tf, a, b);
-  const double w0 = L.phi + kTwoPi * std::floor((tc - L.phi) / kTwoPi);
+  const double w0 = L.phi + kTwoPi * std::floor((tc - L.phi) * kTurnsPerRadian);
   const double w1 = w0 + kTwoPi;
   double bound = 1e300;
   if (w0 >= a && w0 <= b) bound = std::abs(tf - w0);
@@ -139,48 +151,64 @@ FaceHit ThreadSolid::back_global(const ThreadLocal& L, const helicoid::WellProfi
                      upper_clip(), limit2);
 }
 
-FaceHit ThreadSolid::front_below(const ThreadLocal& L, const helicoid::WellProfile& wp,
-                                 double limit2) const noexcept {
-  const double w = L.phi + kTwoPi * std::floor((L.tau - L.phi) / kTwoPi + 1e-12);
+template <class Profile>
+bool ThreadSolid::front_below_with(const ThreadLocal& L, const Profile& wp, double limit2, FaceHit& hit) const noexcept {
+  const double w = L.phi + kTwoPi * std::floor((L.tau - L.phi) * kTurnsPerRadian + 1e-12);
   const double lo = std::max(w - kPi, t_start);
   const double hi = std::min(std::min(L.tau, w + kPi), 0.0);
-  FaceHit hit = face_min(wp, L, 0, 0.0, lo, hi, lo == t_start ? FaceHit::kBottomClip : FaceHit::kNone,
-                         hi == 0.0 ? upper_clip() : FaceHit::kNone, limit2);
+  if (!face_min_with(wp, L, 0, 0.0, lo, hi, lo == t_start ? FaceHit::kBottomClip : FaceHit::kNone,
+                     hi == 0.0 ? upper_clip() : FaceHit::kNone, limit2, hit))
+    return false;
   if (L.tau >= 0.0 && hi < 0.0) {
     // A point above the end height but short of the face's continuation at its own angle sees the
     // face's end edge, which then lies in the next well where D decreases all the way up to t = 0.
-    const FaceHit end = face_min(wp, L, 0, 0.0, 0.0, 0.0, upper_clip(), upper_clip(), std::min(limit2, hit.d2));
+    FaceHit end;
+    if (!face_min_with(wp, L, 0, 0.0, 0.0, 0.0, upper_clip(), upper_clip(), std::min(limit2, hit.d2), end)) return false;
     if (end.valid()) hit = end;
   }
+  return true;
+}
+
+FaceHit ThreadSolid::front_below(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                 double limit2) const noexcept {
+  FaceHit hit;
+  front_below_with(L, wp, limit2, hit);
   return hit;
 }
 
 FaceHit ThreadSolid::front_above(const ThreadLocal& L, const helicoid::WellProfile& wp,
                                  double limit2) const noexcept {
-  const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) / kTwoPi - 1e-12);
+  const double w = L.phi + kTwoPi * std::ceil((L.tau - L.phi) * kTurnsPerRadian - 1e-12);
   const double lo = std::max(std::max(L.tau, w - kPi), t_start);
   const double hi = std::min(w + kPi, 0.0);
   return face_min(wp, L, 0, 0.0, lo, hi, lo == t_start ? FaceHit::kBottomClip : FaceHit::kNone,
                   hi == 0.0 ? upper_clip() : FaceHit::kNone, limit2);
 }
 
-FaceHit ThreadSolid::back_above(const ThreadLocal& L, const helicoid::WellProfile& wp,
-                                double limit2) const noexcept {
+template <class Profile>
+bool ThreadSolid::back_above_with(const ThreadLocal& L, const Profile& wp, double limit2, FaceHit& hit) const noexcept {
   const double beta = spec.thickness_angle;
   const double tb = L.tau + beta;
-  const double w = L.phi + kTwoPi * std::ceil((tb - L.phi) / kTwoPi - 1e-12);
+  const double w = L.phi + kTwoPi * std::ceil((tb - L.phi) * kTurnsPerRadian - 1e-12);
   const double a = back_lower(), b = back_upper();
   const double lo = std::max(std::max(tb, w - kPi), a);
   const double hi = std::min(w + kPi, b);
-  return face_min(wp, L, 1, beta, lo, hi, lo == a ? FaceHit::kBottomClip : FaceHit::kNone,
-                  hi == b ? upper_clip() : FaceHit::kNone, limit2);
+  return face_min_with(wp, L, 1, beta, lo, hi, lo == a ? FaceHit::kBottomClip : FaceHit::kNone,
+                       hi == b ? upper_clip() : FaceHit::kNone, limit2, hit);
+}
+
+FaceHit ThreadSolid::back_above(const ThreadLocal& L, const helicoid::WellProfile& wp,
+                                double limit2) const noexcept {
+  FaceHit hit;
+  back_above_with(L, wp, limit2, hit);
+  return hit;
 }
 
 FaceHit ThreadSolid::back_below(const ThreadLocal& L, const helicoid::WellProfile& wp,
                                 double limit2) const noexcept {
   const double beta = spec.thickness_angle;
   const double tb = L.tau + beta;
-  const double w = L.phi + kTwoPi * std::floor((tb - L.phi) / kTwoPi + 1e-12);
+  const double w = L.phi + kTwoPi * std::floor((tb - L.phi) * kTurnsPerRadian + 1e-12);
   const double a = back_lower(), b = back_upper();
   const double lo = std::max(w - kPi, a);
   const double hi = std::min(std::min(tb, w + kPi), b);
@@ -200,10 +228,16 @@ FaceHit ThreadSolid::clip_edge(const ThreadLocal& L, const helicoid::WellProfile
   const double t = top ? (face == 0 ? 0.0 : back_upper()) : (face == 0 ? t_start : back_lower());
   const int clip = top ? upper_clip() : FaceHit::kBottomClip;
   // The edge point is a local minimum on the face only if the distance does not fall into the face.
-  const double w = L.phi + kTwoPi * std::round((t - L.phi) / kTwoPi);
+  const double w = L.phi + kTwoPi * std::round((t - L.phi) * kTurnsPerRadian);
   const double slope = wp.slope(t - w, L.tau + delta - w);
   if (top ? slope > 0.0 : slope < 0.0) return FaceHit{};
   return face_min(wp, L, face, delta, t, t, clip, clip, limit2);
+}
+
+bool ThreadSolid::channel_candidates(const ThreadLocal& L, double limit2, FaceHit& front, FaceHit& back) const noexcept {
+  if (in_band(L)) return false;
+  const helicoid::ChannelWell wp(L.r, spec.root_radius, spec.tip_radius, c);
+  return front_below_with(L, wp, limit2, front) && back_above_with(L, wp, limit2, back);
 }
 
 void ThreadSolid::face_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2,
@@ -341,7 +375,7 @@ int ThreadSolid::contacts(const Vec3& p, double reach, SurfacePoint* out) const 
 
 double ThreadSolid::thread_angle_from_end(const Vec3& p) const noexcept {
   const ThreadLocal L = local(p);
-  const double w = L.phi + kTwoPi * std::round((L.tau - L.phi) / kTwoPi);
+  const double w = L.phi + kTwoPi * std::round((L.tau - L.phi) * kTurnsPerRadian);
   return std::max(0.0, -w);
 }
 

@@ -141,6 +141,11 @@ struct ThreadSolid {
   /// above and the back face below, reached around the root or tip edge.
   void face_candidates(const ThreadLocal& L, const helicoid::WellProfile& wp, double limit2, FaceHit& front,
                        FaceHit& back) const noexcept;
+  /// face_candidates() without the distance profile's breakpoints (helicoid::ChannelWell) for a free
+  /// point outside the band, where that search gives the same candidates bit for bit: most points
+  /// that touch a face in the thread's channel. False where it cannot tell (front and back then
+  /// undefined): the caller takes face_candidates().
+  bool channel_candidates(const ThreadLocal& L, double limit2, FaceHit& front, FaceHit& back) const noexcept;
   /// Whether a free point sees the end face's closest point (not a shared-edge point): from the end
   /// face's free side, or around the root or tip edge.
   bool end_visible(const ThreadLocal& L) const noexcept {
@@ -157,6 +162,15 @@ struct ThreadSolid {
                       FaceHit* out) const noexcept;
 
  private:
+  /// face_min() (and front_below(), back_above()) with the profile type Profile (helicoid::WellProfile
+  /// or helicoid::ChannelWell): false where the profile could not minimise.
+  template <class Profile>
+  bool face_min_with(const Profile& wp, const ThreadLocal& L, int face, double delta, double lo, double hi,
+                     int clip_lo, int clip_hi, double limit2, FaceHit& hit) const noexcept;
+  template <class Profile>
+  bool front_below_with(const ThreadLocal& L, const Profile& wp, double limit2, FaceHit& hit) const noexcept;
+  template <class Profile>
+  bool back_above_with(const ThreadLocal& L, const Profile& wp, double limit2, FaceHit& hit) const noexcept;
   FaceHit face_min(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta, double lo,
                    double hi, int clip_lo, int clip_hi, double limit2) const noexcept;
   FaceHit face_window(const helicoid::WellProfile& wp, const ThreadLocal& L, int face, double delta, double a,

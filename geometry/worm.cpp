@@ -249,22 +249,27 @@ int Worm::contacts(const Vec3& p, double reach, SurfacePoint* out) const noexcep
     if (!section_near(i, p.z(), reach)) continue;
     const ThreadSolid& s = sections_[i];
     const ThreadLocal L = i == known ? known_local : s.local(p);
-    const helicoid::WellProfile wp = s.profile(L);
     FaceHit f, b;
     const double limit = std::max(cand[0].d2, cand[1].d2);
-    s.face_candidates(L, wp, limit, f, b);
-    if (p.z() > s.spec.z_end || p.z() < s.spec.z_start) {
-      // Beyond the section's join plane a clip edge that borders a step is also seen, around the
-      // convex edge between step and face (a continuous edge is the neighbour's face edge too).
-      const bool top = p.z() > s.spec.z_end;
-      const Flags& fl = flags_[i];
-      if (fl.step[0][top ? 0 : 1] >= 0) {
-        const FaceHit e = s.clip_edge(L, wp, 0, top, std::min(limit, f.d2));
-        if (e.valid()) f = e;
-      }
-      if (fl.step[1][top ? 0 : 1] >= 0) {
-        const FaceHit e = s.clip_edge(L, wp, 1, top, std::min(limit, b.d2));
-        if (e.valid()) b = e;
+    const bool beyond = p.z() > s.spec.z_end || p.z() < s.spec.z_start;
+    // Most points that touch a face lie in the channel, where the search without the profile's
+    // breakpoints gives the same candidates (ThreadSolid::channel_candidates).
+    if (beyond || !s.channel_candidates(L, limit, f, b)) {
+      const helicoid::WellProfile wp = s.profile(L);
+      s.face_candidates(L, wp, limit, f, b);
+      if (beyond) {
+        // Beyond the section's join plane a clip edge that borders a step is also seen, around the
+        // convex edge between step and face (a continuous edge is the neighbour's face edge too).
+        const bool top = p.z() > s.spec.z_end;
+        const Flags& fl = flags_[i];
+        if (fl.step[0][top ? 0 : 1] >= 0) {
+          const FaceHit e = s.clip_edge(L, wp, 0, top, std::min(limit, f.d2));
+          if (e.valid()) f = e;
+        }
+        if (fl.step[1][top ? 0 : 1] >= 0) {
+          const FaceHit e = s.clip_edge(L, wp, 1, top, std::min(limit, b.d2));
+          if (e.valid()) b = e;
+        }
       }
     }
     if (f.valid() && f.d2 < cand[0].d2) {

@@ -178,6 +178,58 @@ TEST_CASE("ThreadSolid query emits every local closest point once", "[geometry][
   }
 }
 
+namespace {
+bool same_hit(const FaceHit& a, const FaceHit& b) {
+  return a.d2 == b.d2 && a.q == b.q && a.n == b.n && a.face == b.face && a.edge == b.edge && a.clip == b.clip &&
+         a.end_edge == b.end_edge;
+}
+}  // namespace
+
+// The channel search (helicoid::ChannelWell) must answer as the general one or not at all: every
+// field of both candidates equal, for points all around the thread (inside and beyond the faces'
+// radii, past the clips and the end, sections with and without the end face), and it must answer
+// for the points where balls touch a face in the channel, or it saves nothing.
+TEST_CASE("ThreadSolid channel candidates are the general search's bit for bit", "[geometry][thread]") {
+  Rng rng;
+  for (double beta : kBetas) {
+    for (int hand : {1, -1}) {
+      for (bool end_face : {true, false}) {
+        ThreadSpec spec = reference_spec(beta, hand);
+        spec.end_face = end_face;
+        const ThreadSolid thread(spec);
+        INFO("beta " << beta << " hand " << hand << " end face " << end_face);
+        int compared = 0, channel = 0, channel_taken = 0;
+        for (int i = 0; i < 20000; ++i) {
+          const Vec3 p = rng.cyl(rng.uni(0.0, kR + 0.003), rng.uni(-kPi, kPi), rng.uni(kZ0 - 0.005, kZ1 + 0.005));
+          const ThreadLocal L = thread.local(p);
+          if (thread.contains(L)) continue;
+          for (double reach : {0.001, 0.003, 0.006}) {
+            FaceHit front, back, channel_front, channel_back;
+            thread.face_candidates(L, thread.profile(L), reach * reach, front, back);
+            const bool taken = thread.channel_candidates(L, reach * reach, channel_front, channel_back);
+            if (taken) {
+              ++compared;
+              INFO("p " << p.transpose() << " reach " << reach);
+              REQUIRE(same_hit(front, channel_front));
+              REQUIRE(same_hit(back, channel_back));
+            }
+            // A ball of radius `reach` touching a face, at least a radius inside the faces' radii and
+            // a pitch from the clips.
+            const bool touches = (front.valid() || back.valid()) && L.r > kRoot + reach && L.r < kR - reach &&
+                                 p.z() > kZ0 + kPitch && p.z() < kZ1 - kPitch;
+            if (touches && reach == 0.001) {
+              ++channel;
+              channel_taken += taken;
+            }
+          }
+        }
+        REQUIRE(compared > 1000);
+        REQUIRE(channel_taken >= 0.95 * channel);
+      }
+    }
+  }
+}
+
 TEST_CASE("ThreadSolid thread_angle_from_end on the front face", "[geometry][thread]") {
   for (int hand : {1, -1}) {
     for (double beta : {0.0, 90.0}) {
