@@ -17,8 +17,11 @@ Run figures (numbers as in the reference paper):
                                windows from the steady state on (summary.json), else over all
   calibration_*.png            the calibration scenes' figures (scripts/plot_calibration.py)
 A figure whose data the file lacks is skipped (and said so). Layout of results.h5: docs/outputs.md.
-Sweep figure: fig4_cover_pressure_vs_<key>.png, mean cover pressure (+-1 std) vs the swept value,
-one figure per swept key.
+Sweep figures, one per swept key and figure the cases measured (a column of summary.csv with a
+finite value in some case; a cover pressure of 0 in every case counts as not measured):
+  fig4_cover_pressure_vs_<key>.png      mean cover pressure (+-1 std) vs the swept value
+  calibration_<name>_vs_<key>.png       a calibration figure (docs/outputs.md "Calibration"), with
+                                        +-1 <name>_std where the cases give it, vs the swept value
 """
 import argparse
 import csv
@@ -341,6 +344,36 @@ def as_number(text):
         return None
 
 
+# The calibration columns of summary.csv (docs/outputs.md "Calibration") and their units.
+CALIBRATION_FIGURES = {"bulk_density": "kg/m^3", "bed_top": "m", "piston_peak_pressure": "Pa",
+                       "piston_pressure_at_turn": "Pa", "piston_density_at_max_pressure": "kg/m^3",
+                       "piston_density_after_unloading": "kg/m^3", "angle_of_repose": "deg"}
+
+
+def column(cases, name):
+    """The column name of the cases as floats (NaN where empty or not a number)."""
+    values = [as_number(r.get(name) or "") for r in cases]
+    return np.array([np.nan if v is None else v for v in values])
+
+
+def sweep_figure(folder, key, cases, numeric, mean, std, unit, quantity, file_name):
+    """mean (+-std) of the cases vs the swept value of key, written as file_name in folder."""
+    x = [as_number(r["value"]) for r in cases] if numeric else np.arange(len(cases))
+    factor, shown = display_unit(mean, unit)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.errorbar(x, mean / factor, yerr=np.nan_to_num(std) / factor, marker="o", capsize=3)
+    if not numeric:
+        ax.set_xticks(x)
+        ax.set_xticklabels([r["value"] for r in cases], rotation=30, ha="right")
+    ax.set_xlabel(key)
+    ax.set_ylabel(f"{quantity} ({shown})")
+    ax.set_title(f"{quantity[0].upper()}{quantity[1:]} vs {key}")
+    ax.grid(alpha=0.3)
+    written = []
+    save(fig, folder, file_name, written)
+    print(f"wrote {written[0]}")
+
+
 def plot_sweep(folder):
     path = os.path.join(folder, "summary.csv")
     if not os.path.isfile(path):
@@ -355,22 +388,21 @@ def plot_sweep(folder):
         numeric = all(as_number(r["value"]) is not None for r in cases)
         if numeric:
             cases.sort(key=lambda r: as_number(r["value"]))
-        x = [as_number(r["value"]) for r in cases] if numeric else np.arange(len(cases))
-        mean = np.array([float(r["mean_cover_pressure_Pa"]) for r in cases])
-        std = np.array([float(r.get("std_cover_pressure_Pa") or 0.0) for r in cases])
-        factor, unit = display_unit(mean, "Pa")
-        fig, ax = plt.subplots(figsize=(6, 4))
-        ax.errorbar(x, mean / factor, yerr=std / factor, marker="o", capsize=3)
-        if not numeric:
-            ax.set_xticks(x)
-            ax.set_xticklabels([r["value"] for r in cases], rotation=30, ha="right")
-        ax.set_xlabel(key)
-        ax.set_ylabel(f"mean cover pressure ({unit})")
-        ax.set_title(f"Cover pressure vs {key}")
-        ax.grid(alpha=0.3)
-        written = []
-        save(fig, folder, f"fig4_cover_pressure_vs_{re.sub(r'[^A-Za-z0-9_.-]', '_', key)}.png", written)
-        print(f"wrote {written[0]}")
+        safe_key = re.sub(r"[^A-Za-z0-9_.-]", "_", key)
+        drawn = 0
+        cover = column(cases, "mean_cover_pressure_Pa")
+        if np.any(np.isfinite(cover) & (cover != 0.0)):
+            sweep_figure(folder, key, cases, numeric, cover, column(cases, "std_cover_pressure_Pa"), "Pa",
+                         "mean cover pressure", f"fig4_cover_pressure_vs_{safe_key}.png")
+            drawn += 1
+        for name, unit in CALIBRATION_FIGURES.items():
+            mean = column(cases, name)
+            if name in rows[0] and np.any(np.isfinite(mean)):
+                sweep_figure(folder, key, cases, numeric, mean, column(cases, f"{name}_std"), unit,
+                             name.replace("_", " "), f"calibration_{name}_vs_{safe_key}.png")
+                drawn += 1
+        if not drawn:
+            print(f"no figure for {key}: no case measured a cover pressure or a calibration figure")
 
 
 def main():

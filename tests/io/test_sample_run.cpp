@@ -2,6 +2,7 @@
 ///   run/      results.h5 with every kind of output of a press run, and particles.xdmf
 ///   partial/  results.h5 with cover pressures only (the plot script must skip the other figures)
 ///   sweep/    summary.csv of a three-case sweep
+///   calibration_sweep/  summary.csv of a three-case calibration sweep (a heap's angle, no cover)
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -104,5 +105,15 @@ TEST_CASE("sample result folders for the script tests", "[io]") {
       << "friction_0.7,friction,0.7,2.6e6,0.9e5,61\n";
   csv.close();
   REQUIRE(csv.good());
+
+  // A calibration sweep: no cover (pressure 0), a heap's angle per case, no bulk density (nan).
+  std::filesystem::create_directories(root / "calibration_sweep");
+  std::ofstream heap(root / "calibration_sweep" / "summary.csv");
+  heap << "case,key,value,mean_cover_pressure_Pa,std_cover_pressure_Pa,bulk_density,angle_of_repose,angle_of_repose_std\n"
+       << "0,material.rolling_friction,0.2,0,0,nan,28.0,3.5\n"
+       << "1,material.rolling_friction,0.0,0,0,nan,21.1,2.2\n"
+       << "2,material.rolling_friction,0.1,0,0,nan,25.1,1.9\n";
+  heap.close();
+  REQUIRE(heap.good());
   CHECK(std::filesystem::exists(root / "run" / "particles.xdmf"));
 }
