@@ -32,3 +32,6 @@ wall_poisson_ratio: 0.3    # steel [typical handbook value]
 wall_restitution: 0.5      # seed-steel [typical]: as restitution (Wojtkowski et al. 2010, above)
 wall_friction: 0.36        # seed-steel sliding [measured]: galvanized iron 0.301 to 0.419 (Razavi et al. 2009, abstract), stainless steel 0.25 to 0.50 (Chen 2019, Int. Agrophys. 33(1):61-66, abstract): the middle of Razavi's range
 wall_rolling_friction: 0.05 # seed-steel [typical]: as rolling_friction
+# The angle-of-repose checks of these two (docs/validation.md "Calibration"): on a floor that holds the
+# heap's foot the seed-seed 0.10 gives 26.6 deg, inside the measured range above; on a steel floor
+# with the seed-steel 0.05 the foot's balls roll away (14.8 deg), 0.3 gives 24.2 deg. Not tuned here.
