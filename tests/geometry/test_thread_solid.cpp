@@ -187,44 +187,49 @@ bool same_hit(const FaceHit& a, const FaceHit& b) {
 
 // The channel search (helicoid::ChannelWell) must answer as the general one or not at all: every
 // field of both candidates equal, for points all around the thread (inside and beyond the faces'
-// radii, past the clips and the end, sections with and without the end face), and it must answer
-// for the points where balls touch a face in the channel, or it saves nothing.
+// radii, past the clips and the end, sections with and without the end face, a fine, the reference
+// and a coarse pitch), and where it may search (c^2 <= 0.99 r r_root: not for the coarse pitch, c = 32
+// mm) it must answer for the points where balls touch a face in the channel, or it saves nothing.
 TEST_CASE("ThreadSolid channel candidates are the general search's bit for bit", "[geometry][thread]") {
   Rng rng;
-  for (double beta : kBetas) {
-    for (int hand : {1, -1}) {
-      for (bool end_face : {true, false}) {
-        ThreadSpec spec = reference_spec(beta, hand);
-        spec.end_face = end_face;
-        const ThreadSolid thread(spec);
-        INFO("beta " << beta << " hand " << hand << " end face " << end_face);
-        int compared = 0, channel = 0, channel_taken = 0;
-        for (int i = 0; i < 20000; ++i) {
-          const Vec3 p = rng.cyl(rng.uni(0.0, kR + 0.003), rng.uni(-kPi, kPi), rng.uni(kZ0 - 0.005, kZ1 + 0.005));
-          const ThreadLocal L = thread.local(p);
-          if (thread.contains(L)) continue;
-          for (double reach : {0.001, 0.003, 0.006}) {
-            FaceHit front, back, channel_front, channel_back;
-            thread.face_candidates(L, thread.profile(L), reach * reach, front, back);
-            const bool taken = thread.channel_candidates(L, reach * reach, channel_front, channel_back);
-            if (taken) {
-              ++compared;
-              INFO("p " << p.transpose() << " reach " << reach);
-              REQUIRE(same_hit(front, channel_front));
-              REQUIRE(same_hit(back, channel_back));
-            }
-            // A ball of radius `reach` touching a face, at least a radius inside the faces' radii and
-            // a pitch from the clips.
-            const bool touches = (front.valid() || back.valid()) && L.r > kRoot + reach && L.r < kR - reach &&
-                                 p.z() > kZ0 + kPitch && p.z() < kZ1 - kPitch;
-            if (touches && reach == 0.001) {
-              ++channel;
-              channel_taken += taken;
+  for (double pitch : {0.012, kPitch, 0.2}) {
+    for (double beta : kBetas) {
+      for (int hand : {1, -1}) {
+        for (bool end_face : {true, false}) {
+          ThreadSpec spec = reference_spec(beta, hand);
+          spec.end_face = end_face;
+          spec.pitch = pitch;
+          const ThreadSolid thread(spec);
+          INFO("pitch " << pitch << " beta " << beta << " hand " << hand << " end face " << end_face);
+          int compared = 0, channel = 0, channel_taken = 0;
+          for (int i = 0; i < 10000; ++i) {
+            const double r = rng.uni(0.0, kR + 0.003), angle = rng.uni(-kPi, kPi);
+            const Vec3 p = rng.cyl(r, angle, rng.uni(kZ0 - 0.005, kZ1 + 0.005));
+            const ThreadLocal L = thread.local(p);
+            if (thread.contains(L)) continue;
+            for (double reach : {0.001, 0.003, 0.006}) {
+              FaceHit front, back, channel_front, channel_back;
+              thread.face_candidates(L, thread.profile(L), reach * reach, front, back);
+              const bool taken = thread.channel_candidates(L, reach * reach, channel_front, channel_back);
+              if (taken) {
+                ++compared;
+                INFO("p " << p.transpose() << " reach " << reach);
+                REQUIRE(same_hit(front, channel_front));
+                REQUIRE(same_hit(back, channel_back));
+              }
+              // A ball of radius `reach` touching a face, at least a radius inside the faces' radii and
+              // a pitch from the clips.
+              const bool touches = (front.valid() || back.valid()) && L.r > kRoot + reach && L.r < kR - reach &&
+                                   p.z() > kZ0 + pitch && p.z() < kZ1 - pitch;
+              if (touches && reach == 0.001) {
+                ++channel;
+                channel_taken += taken;
+              }
             }
           }
+          REQUIRE(compared > 1000);  // for the coarse pitch only where no face lies within reach
+          if (pitch < 0.1) REQUIRE(channel_taken >= 0.95 * channel);
         }
-        REQUIRE(compared > 1000);
-        REQUIRE(channel_taken >= 0.95 * channel);
       }
     }
   }
