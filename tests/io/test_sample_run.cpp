@@ -97,23 +97,24 @@ TEST_CASE("sample result folders for the script tests", "[io]") {
     write_series(f, 50, false);
   }
 
-  std::filesystem::create_directories(root / "sweep");
-  std::ofstream csv(root / "sweep" / "summary.csv");
-  csv << "case,key,value,mean_cover_pressure_Pa,std_cover_pressure_Pa,mean_shaft_power_W\n"
-      << "friction_0.3,friction,0.3,1.5e6,1.0e5,40\n"
-      << "friction_0.5,friction,0.5,2.0e6,1.2e5,52\n"
-      << "friction_0.7,friction,0.7,2.6e6,0.9e5,61\n";
-  csv.close();
-  REQUIRE(csv.good());
-
+  // A sweep's summary.csv in folder (under root), as `pressdem sweep` gathers it.
+  auto write_sweep = [&](const char* folder, const char* text) {
+    std::filesystem::create_directories(root / folder);
+    std::ofstream csv(root / folder / "summary.csv");
+    csv << text;
+    csv.close();
+    REQUIRE(csv.good());
+  };
+  write_sweep("sweep",
+              "case,key,value,mean_cover_pressure_Pa,std_cover_pressure_Pa,mean_shaft_power_W\n"
+              "friction_0.3,friction,0.3,1.5e6,1.0e5,40\n"
+              "friction_0.5,friction,0.5,2.0e6,1.2e5,52\n"
+              "friction_0.7,friction,0.7,2.6e6,0.9e5,61\n");
   // A calibration sweep: no cover (pressure 0), a heap's angle per case, no bulk density (nan).
-  std::filesystem::create_directories(root / "calibration_sweep");
-  std::ofstream heap(root / "calibration_sweep" / "summary.csv");
-  heap << "case,key,value,mean_cover_pressure_Pa,std_cover_pressure_Pa,bulk_density,angle_of_repose,angle_of_repose_std\n"
-       << "0,material.rolling_friction,0.2,0,0,nan,28.0,3.5\n"
-       << "1,material.rolling_friction,0.0,0,0,nan,21.1,2.2\n"
-       << "2,material.rolling_friction,0.1,0,0,nan,25.1,1.9\n";
-  heap.close();
-  REQUIRE(heap.good());
+  write_sweep("calibration_sweep",
+              "case,key,value,mean_cover_pressure_Pa,std_cover_pressure_Pa,bulk_density,angle_of_repose,angle_of_repose_std\n"
+              "0,material.rolling_friction,0.2,0,0,nan,28.0,3.5\n"
+              "1,material.rolling_friction,0.0,0,0,nan,21.1,2.2\n"
+              "2,material.rolling_friction,0.1,0,0,nan,25.1,1.9\n");
   CHECK(std::filesystem::exists(root / "run" / "particles.xdmf"));
 }
