@@ -72,6 +72,19 @@ double WellCurve::derivative(double u, double s) const noexcept {
   return 2.0 * r_ * rho * su + 2.0 * c2_ * (u - s);
 }
 
+bool WellCurve::beyond_best(double s, const Minimum& best) const noexcept {
+  // h(u) >= r^2 sin^2 u >= r^2 min(1, (2u/pi)^2) (distance to the line of the radial segment), so
+  // D >= min(a b / (a + b) s^2, r^2) with a = 4 r^2 / pi^2, b = c^2.
+  const double a = r2_ * (4.0 / (kPi * kPi));
+  const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
+  return bound >= best.d2;
+}
+
+double WellCurve::linearised_root(double s) const noexcept {
+  const double rho0 = std::clamp(r_, r_root_, r_tip_);
+  return c2_ * s / (r_ * rho0 + c2_);
+}
+
 double WellProfile::profile_h(double u) const noexcept {
   const double su = std::sin(u), cu = std::cos(u);
   const double w = r_ * cu;
@@ -151,9 +164,7 @@ void WellProfile::convex_piece(double s, double pl, double ph, double ul, double
   // D is convex here, D' increases.
   double u;
   if (lo0 <= 0.0 && hi0 >= 0.0) {
-    // Root of the derivative linearised at u = 0.
-    const double rho0 = std::clamp(r_, r_root_, r_tip_);
-    u = c2_ * s / (r_ * rho0 + c2_);
+    u = linearised_root(s);
   } else {
     u = std::clamp(s, lo0, hi0);
   }
@@ -205,14 +216,14 @@ bool WellCurve::newton(double s, double lo0, double hi0, bool lo_open, bool hi_o
       }
       lo_known = true;
     }
-    const bool newton = next > lo && next < hi;
-    if (!newton) {
+    const bool inside = next > lo && next < hi;  // a Newton step, else a bisection
+    if (!inside) {
       if (lo_open || hi_open) return false;
       next = 0.5 * (lo + hi);
     }
     const double step = next - u;
     u = next;
-    if (newton && std::abs(step) < 1e-8) break;
+    if (inside && std::abs(step) < 1e-8) break;
     if (hi - lo < 1e-15) {
       if (lo_open || hi_open) return false;
       break;
@@ -232,12 +243,7 @@ bool WellCurve::newton(double s, double lo0, double hi0, bool lo_open, bool hi_o
 
 bool WellProfile::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
   if (ul > uh) return true;
-  // Bound over all u: h(u) >= r^2 sin^2 u >= r^2 min(1, (2u/pi)^2) (distance to the line of the radial
-  // segment), so D >= min(a b / (a + b) s^2, r^2) with a = 4 r^2 / pi^2, b = c^2.  Prunes faces far
-  // from the point before any trigonometry.
-  const double a = r2_ * (4.0 / (kPi * kPi));
-  const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
-  if (bound >= best.d2) return true;
+  if (beyond_best(s, best)) return true;
   if (merged_) {
     convex_piece(s, -up_, up_, ul, uh, best);
   } else {
@@ -256,10 +262,6 @@ bool WellProfile::minimize(double s, double ul, double uh, Minimum& best) const 
   return true;
 }
 
-}  // namespace pressdem::helicoid
-
-namespace pressdem::helicoid {
-
 ChannelWell::ChannelWell(double r, double r_root, double r_tip, double c) noexcept : WellCurve(r, r_root, r_tip, c) {
   // WellProfile's central piece is [-a1, a1] or [-up, up], a1 = min(uq, uc) (r <= r_tip), with
   // uq = acos(-c^2/r^2) / 2 >= pi/4, uc = acos(r_root/r) >= sqrt(2 (1 - r_root/r)) (cos y >= 1 - y^2/2)
@@ -275,9 +277,7 @@ ChannelWell::ChannelWell(double r, double r_root, double r_tip, double c) noexce
 bool ChannelWell::minimize(double s, double ul, double uh, Minimum& best) const noexcept {
   // WellProfile::minimize step by step, where its outcome does not depend on the breakpoints.
   if (ul > uh) return true;
-  const double a = r2_ * (4.0 / (kPi * kPi));
-  const double bound = std::min(a * c2_ / (a + c2_) * s * s, r2_);
-  if (bound >= best.d2) return true;
+  if (beyond_best(s, best)) return true;
   if (!(inner_ > 0.0)) return false;
   if (ul >= outer_ || uh <= -outer_) {  // the window lies past every convex piece, in a concave zone
     point_candidate(s, ul, -1, best);
@@ -301,8 +301,7 @@ bool ChannelWell::minimize(double s, double ul, double uh, Minimum& best) const 
   // convex_piece on the central piece: r lies on the face (h = 0 at u = 0), |s| < inner.
   const double gap = s < lo0 ? lo0 - s : (s > hi0 ? s - hi0 : 0.0);
   if (c2_ * gap * gap >= best.d2) return true;
-  const double rho0 = std::clamp(r_, r_root_, r_tip_);
-  return newton(s, lo0, hi0, lo_open, hi_open, end_lo, end_hi, c2_ * s / (r_ * rho0 + c2_), best);
+  return newton(s, lo0, hi0, lo_open, hi_open, end_lo, end_hi, linearised_root(s), best);
 }
 
 }  // namespace pressdem::helicoid

@@ -50,6 +50,11 @@ class WellCurve {
   double derivative(double u, double s) const noexcept;
   void fill(double u, double s, Minimum& m, int end) const noexcept;
   void point_candidate(double s, double u, int end, Minimum& best) const noexcept;
+  /// Whether a lower bound of D over all u is not below best.d2 (s as in minimize): prunes a well far
+  /// from the point before any trigonometry.
+  bool beyond_best(double s, const Minimum& best) const noexcept;
+  /// The root of D' linearised at u = 0 (rad): Newton's start on a piece around the well centre.
+  double linearised_root(double s) const noexcept;
   /// Newton from u on the convex piece [lo0, hi0] (ends tagged end_lo, end_hi for Minimum::end),
   /// safeguarded by a bracket whose end signs are learnt lazily (an end is evaluated only when Newton
   /// wants to leave through it); lowers best to the piece's minimum. An open end (lo_open, hi_open)
