@@ -351,7 +351,7 @@ CALIBRATION_FIGURES = {"bulk_density": "kg/m^3", "bed_top": "m", "piston_peak_pr
 
 
 def column(cases, name):
-    """The column name of the cases as floats (NaN where empty or not a number)."""
+    """Column `name` of the cases as floats (NaN where missing, empty or not a number)."""
     values = [as_number(r.get(name) or "") for r in cases]
     return np.array([np.nan if v is None else v for v in values])
 
@@ -397,7 +397,7 @@ def plot_sweep(folder):
             drawn += 1
         for name, unit in CALIBRATION_FIGURES.items():
             mean = column(cases, name)
-            if name in rows[0] and np.any(np.isfinite(mean)):
+            if np.any(np.isfinite(mean)):
                 sweep_figure(folder, key, cases, numeric, mean, column(cases, f"{name}_std"), unit,
                              name.replace("_", " "), f"calibration_{name}_vs_{safe_key}.png")
                 drawn += 1

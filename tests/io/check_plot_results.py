@@ -26,12 +26,14 @@ def plot(*args):
     return result
 
 
-def check_figures(folder, expected):
+def check_figures(folder, expected, *flags):
+    """plot_results.py [flags] folder writes exactly the expected PNG files (for --sweep: a cover
+    pressure only where a cover was measured, a calibration figure only where some case has it)."""
     for name in os.listdir(folder):
         if name.endswith(".png"):
             os.remove(os.path.join(folder, name))
-    if plot(folder).returncode != 0:
-        failures.append(f"plot_results.py {folder} failed")
+    if plot(*flags, folder).returncode != 0:
+        failures.append(f"plot_results.py {' '.join(flags)} {folder} failed")
         return
     found = {n for n in os.listdir(folder) if n.endswith(".png")}
     if found != expected:
@@ -44,25 +46,9 @@ def check_figures(folder, expected):
 
 check_figures(os.path.join(sample, "run"), RUN_FIGURES)
 check_figures(os.path.join(sample, "partial"), {"fig3_cover_pressure.png"})
-
-
-
-def check_sweep(folder, expected):
-    """plot_results.py --sweep writes exactly the expected figures: a cover pressure only where a cover
-    was measured, a calibration figure only where some case has it."""
-    for name in os.listdir(folder):
-        if name.endswith(".png"):
-            os.remove(os.path.join(folder, name))
-    if plot("--sweep", folder).returncode != 0:
-        failures.append(f"plot_results.py --sweep {folder} failed")
-        return
-    found = {n for n in os.listdir(folder) if n.endswith(".png")}
-    if found != expected:
-        failures.append(f"{folder}: wrote {sorted(found)}, expected {sorted(expected)}")
-
-
-check_sweep(os.path.join(sample, "sweep"), {"fig4_cover_pressure_vs_friction.png"})
-check_sweep(os.path.join(sample, "calibration_sweep"), {"calibration_angle_of_repose_vs_material.rolling_friction.png"})
+check_figures(os.path.join(sample, "sweep"), {"fig4_cover_pressure_vs_friction.png"}, "--sweep")
+check_figures(os.path.join(sample, "calibration_sweep"),
+              {"calibration_angle_of_repose_vs_material.rolling_friction.png"}, "--sweep")
 
 missing = plot(os.path.join(sample, "no_such_folder"))
 if missing.returncode == 0 or "results.h5" not in missing.stderr:
